@@ -1,0 +1,62 @@
+# exvis: neutral to expressive visual speech (Shaw & Theobald), C++20.
+cmake_minimum_required(VERSION 3.25)
+project(exvis VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(EXVIS_WERROR "Treat compiler warnings as errors" OFF)
+option(EXVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(EXVIS_NATIVE "Tune for the build machine (-march=native)" ON)
+option(EXVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(EXVIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# The directory with the real recordings and peer oracles (see tests/README.md).
+set(EXVIS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the RAVDESS takes and peer oracles used by tests and benchmarks")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Compile options shared by every exvis target.
+add_library(exvis_options INTERFACE)
+target_compile_options(exvis_options INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
+if(EXVIS_WERROR)
+  target_compile_options(exvis_options INTERFACE -Werror)
+endif()
+if(EXVIS_NATIVE AND NOT EXVIS_SANITIZE)
+  target_compile_options(exvis_options INTERFACE -march=native)
+endif()
+if(EXVIS_SANITIZE)
+  target_compile_options(exvis_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(exvis_options INTERFACE -fsanitize=address,undefined)
+endif()
+# Eigen: let Eigen vectorise but keep it single-threaded; exvis parallelises with oneTBB.
+target_compile_definitions(exvis_options INTERFACE EIGEN_DONT_PARALLELIZE)
+target_include_directories(exvis_options INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/exvis>)
+
+add_subdirectory(base)
+add_subdirectory(models)
+add_subdirectory(cli)
+
+if(EXVIS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(EXVIS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

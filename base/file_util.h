@@ -1,0 +1,44 @@
+// Whole-file reads and atomic writes: a failed or killed writer never leaves a half-written file.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "base/status.h"
+
+namespace exvis {
+
+StatusOr<std::string> read_file(const std::filesystem::path& path);
+
+// Writes `bytes` to a temporary file beside `path`, flushes it and renames it over `path`.
+Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+
+// A file that appears under its final name only when `commit()` succeeds. Until then the data go
+// to "<name>.tmp.<pid>.<n>" in the same folder; the destructor removes an uncommitted temporary.
+class AtomicFile {
+ public:
+  static StatusOr<AtomicFile> create(const std::filesystem::path& path);
+  AtomicFile(AtomicFile&& other) noexcept;
+  AtomicFile& operator=(AtomicFile&&) = delete;
+  AtomicFile(const AtomicFile&) = delete;
+  ~AtomicFile();
+
+  Status write(const void* data, size_t size);
+  Status write(std::string_view text) { return write(text.data(), text.size()); }
+  Status commit();  // flush, fsync, rename
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  AtomicFile(std::filesystem::path path, std::filesystem::path temp, std::FILE* file)
+      : path_(std::move(path)), temp_(std::move(temp)), file_(file) {}
+  void discard();
+
+  std::filesystem::path path_;
+  std::filesystem::path temp_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace exvis

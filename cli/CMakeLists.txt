@@ -1,0 +1,5 @@
+# The exvis command-line front end.
+file(GLOB EXVIS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(exvis ${EXVIS_CLI_SOURCES})
+target_link_libraries(exvis PRIVATE exvis_base CLI11::CLI11)
+set_target_properties(exvis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
