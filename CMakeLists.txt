@@ -31,6 +31,11 @@ find_package(Threads REQUIRED)
 # Compile options shared by every exvis target.
 add_library(exvis_options INTERFACE)
 target_compile_options(exvis_options INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wrestrict / -Warray-bounds positives inside libstdc++ string code at -O3
+  # (GCC bug 105329); they are not about exvis code.
+  target_compile_options(exvis_options INTERFACE -Wno-restrict -Wno-array-bounds -Wno-stringop-overflow)
+endif()
 if(EXVIS_WERROR)
   target_compile_options(exvis_options INTERFACE -Werror)
 endif()
@@ -43,12 +48,18 @@ if(EXVIS_SANITIZE)
   target_link_options(exvis_options INTERFACE -fsanitize=address,undefined)
 endif()
 # Eigen: let Eigen vectorise but keep it single-threaded; exvis parallelises with oneTBB.
-target_compile_definitions(exvis_options INTERFACE EIGEN_DONT_PARALLELIZE)
+target_compile_definitions(exvis_options INTERFACE EIGEN_DONT_PARALLELIZE EXVIS_VERSION="${PROJECT_VERSION}")
 target_include_directories(exvis_options INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/exvis>)
 
 add_subdirectory(base)
 add_subdirectory(models)
+# Folders written in parallel appear as soon as they have a CMakeLists.txt.
+foreach(dir formats pipeline modules)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(cli)
 
 if(EXVIS_BUILD_TESTS)

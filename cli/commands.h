@@ -1,0 +1,20 @@
+// The exvis subcommands: each adds itself to the app and sets the exit code when it runs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace exvis::cli {
+
+// Exit codes: 0 done, 1 the work failed (message on stderr), 2 bad command line (CLI11).
+inline constexpr int kExitFailure = 1;
+
+void add_train_command(CLI::App& app, int& exit_code);
+void add_eval_command(CLI::App& app, int& exit_code);
+void add_inspect_command(CLI::App& app, int& exit_code);
+void add_demo_command(CLI::App& app, int& exit_code);
+// cli/pipeline_commands.cc: pipelines of nodes from graph files.
+void add_run_command(CLI::App& app, int& exit_code);
+void add_validate_command(CLI::App& app, int& exit_code);
+void add_nodes_command(CLI::App& app, int& exit_code);
+
+}  // namespace exvis::cli

@@ -1,0 +1,629 @@
+// Saving and loading expression bundles (bundle.yaml + .npy arrays).
+#include "models/bundle/bundle.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <tuple>
+#include <system_error>
+
+#include <yaml-cpp/yaml.h>
+
+#include "base/file_util.h"
+#include "base/npy.h"
+#include "base/sha256.h"
+#include "base/yaml_reader.h"
+
+namespace exvis::bundle {
+namespace {
+
+namespace fs = std::filesystem;
+using expression::ExpressionModel;
+
+// Shortest text that reads back to the same double, so a saved bundle transforms exactly as the
+// model in memory did.
+std::string exact(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
+}
+
+void emit_numbers(YAML::Emitter& out, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out << exact(v(i));
+  out << YAML::EndSeq;
+}
+
+// Writes one array into `folder` and its entry (file, dtype, shape, sha256) into the emitter.
+Status emit_array(YAML::Emitter& out, const fs::path& folder, const std::string& name,
+                  const npy::Array& array) {
+  const std::string file = name + ".npy";
+  const std::string bytes = npy::serialize(array);
+  if (Status s = write_file_atomically(folder / file, bytes); !s.ok()) return s;
+  out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "file" << YAML::Value << file;
+  out << YAML::Key << "dtype" << YAML::Value << npy::dtype_descr(array.dtype);
+  out << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int64_t d : array.shape) out << d;
+  out << YAML::EndSeq;
+  out << YAML::Key << "sha256" << YAML::Value << sha256_hex(bytes);
+  out << YAML::EndMap;
+  return ok_status();
+}
+
+npy::Array triangles_array(const Topology& topology) {
+  npy::Array a;
+  a.dtype = npy::DType::kInt32;
+  a.shape = {topology.triangles.rows(), 3};
+  a.data.resize(static_cast<size_t>(topology.triangles.size()) * 4);
+  std::memcpy(a.data.data(), topology.triangles.data(), a.data.size());
+  return a;
+}
+
+void emit_signature(YAML::Emitter& out, const expression::Signature& sig,
+                    const expression::IcStats& stats) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "frames" << YAML::Value << sig.frames;
+  out << YAML::Key << "energy" << YAML::Value;
+  emit_numbers(out, sig.energy);
+  out << YAML::Key << "amplitude" << YAML::Value;
+  emit_numbers(out, sig.amplitude);
+  out << YAML::Key << "movement_energy" << YAML::Value;
+  emit_numbers(out, stats.movement_energy);
+  out << YAML::EndMap;
+}
+
+std::string solver_name(shape::PcaOptions::Solver s) {
+  switch (s) {
+    case shape::PcaOptions::Solver::kAuto: return "auto";
+    case shape::PcaOptions::Solver::kExact: return "exact";
+    case shape::PcaOptions::Solver::kRandomized: return "randomized";
+  }
+  return "auto";
+}
+
+void emit_input(YAML::Emitter& out, const char* key, const InputFile& f) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "path"
+      << YAML::Value << f.path << YAML::Key << "sha256" << YAML::Value << f.sha256 << YAML::EndMap;
+}
+
+void emit_training(YAML::Emitter& out, const Provenance& p) {
+  const expression::TrainingOptions& o = p.options;
+  out << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "pairs" << YAML::Value << YAML::BeginSeq;
+  for (const PairRecord& r : p.pairs) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << r.name;
+    emit_input(out, "neutral", r.neutral);
+    emit_input(out, "expressive", r.expressive);
+    if (r.annotation) emit_input(out, "annotation", *r.annotation);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "neutral_frames" << YAML::Value << p.neutral_frames;
+  out << YAML::Key << "expressive_frames" << YAML::Value << p.expressive_frames;
+  out << YAML::Key << "pca" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "components" << YAML::Value << o.pca.components;
+  out << YAML::Key << "variance_fraction" << YAML::Value << exact(o.pca.variance_fraction);
+  out << YAML::Key << "solver" << YAML::Value << solver_name(o.pca.solver);
+  out << YAML::Key << "seed" << YAML::Value << o.pca.seed << YAML::EndMap;
+  out << YAML::Key << "dtw" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "band" << YAML::Value << exact(o.dtw.band);
+  out << YAML::Key << "diagonal_weight" << YAML::Value << exact(o.dtw.diagonal_weight);
+  out << YAML::Key << "vertical_weight" << YAML::Value << exact(o.dtw.vertical_weight);
+  out << YAML::Key << "horizontal_weight" << YAML::Value << exact(o.dtw.horizontal_weight)
+      << YAML::EndMap;
+  out << YAML::Key << "ica" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "algorithm" << YAML::Value
+      << (o.ica.algorithm == ica::IcaAlgorithm::kParallel ? "parallel" : "deflation");
+  out << YAML::Key << "contrast" << YAML::Value
+      << (o.ica.contrast == ica::IcaContrast::kLogcosh ? "logcosh"
+          : o.ica.contrast == ica::IcaContrast::kExp   ? "exp"
+                                                       : "cube");
+  out << YAML::Key << "alpha" << YAML::Value << exact(o.ica.alpha);
+  out << YAML::Key << "max_iterations" << YAML::Value << o.ica.max_iterations;
+  out << YAML::Key << "tolerance" << YAML::Value << exact(o.ica.tolerance);
+  out << YAML::Key << "seed" << YAML::Value << o.ica.seed;
+  out << YAML::Key << "iterations" << YAML::Value << p.ica_iterations;
+  out << YAML::Key << "converged" << YAML::Value << p.ica_converged << YAML::EndMap;
+  out << YAML::Key << "exvis_version" << YAML::Value << p.exvis_version;
+  out << YAML::Key << "date" << YAML::Value << p.date;
+  out << YAML::EndMap;
+}
+
+Status check_model(const ExpressionModel& m) {
+  const Eigen::Index k = m.shape.size();
+  if (k == 0 || m.unmixing.rows() != k || m.unmixing.cols() != k || m.mixing.rows() != k ||
+      m.mixing.cols() != k || m.origin.size() != k || m.weights.size() != k ||
+      static_cast<Eigen::Index>(m.flips.size()) != k) {
+    return invalid_input("the '" + m.expression + "' model is incomplete: " + std::to_string(k) +
+                         " shape components, W " + std::to_string(m.unmixing.rows()) + "x" +
+                         std::to_string(m.unmixing.cols()) + ", " + std::to_string(m.weights.size()) +
+                         " weights");
+  }
+  return ok_status();
+}
+
+// Writes the shape model's arrays into `out`'s open `arrays:` map.
+Status emit_shape_arrays(YAML::Emitter& out, const fs::path& folder, const shape::ShapeModel& s) {
+  if (Status st = emit_array(out, folder, "shape_mean", npy::from_vector(s.mean)); !st.ok()) return st;
+  if (Status st = emit_array(out, folder, "shape_components", npy::from_matrix(s.components)); !st.ok()) {
+    return st;
+  }
+  return emit_array(out, folder, "shape_explained_variance", npy::from_vector(s.explained_variance));
+}
+
+std::string shape_yaml(const fs::path& folder, const shape::ShapeModel& s, Status& status) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "schema_version" << YAML::Value << kSchemaVersion;
+  out << YAML::Key << "kind" << YAML::Value << "exvis.shape";
+  out << YAML::Key << "total_variance" << YAML::Value << exact(s.total_variance);
+  out << YAML::Key << "arrays" << YAML::Value << YAML::BeginMap;
+  status = emit_shape_arrays(out, folder, s);
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+fs::path temporary_folder(const fs::path& folder) {
+  fs::path temp = folder;
+  temp += ".tmp." + std::to_string(::getpid());
+  return temp;
+}
+
+// ---------------------------------------------------------------- loading
+
+struct Loader {
+  const yaml::MapReader& doc;
+  fs::path folder;
+
+  StatusOr<npy::Array> array(const yaml::MapReader& arrays, std::string_view key,
+                             npy::DType dtype, std::vector<int64_t> shape) const {
+    StatusOr<yaml::MapReader> entry = arrays.map(key);
+    if (!entry.ok()) return entry.status();
+    StatusOr<std::string> file = entry->string("file");
+    if (!file.ok()) return file.status();
+    StatusOr<std::string> sha = entry->string("sha256");
+    if (!sha.ok()) return sha.status();
+    const std::string where = doc.file() + ": " + arrays.path(key);
+    StatusOr<std::string> bytes = read_file(folder / *file);
+    if (!bytes.ok()) {
+      return invalid_input(where + ": cannot read '" + *file + "': " + bytes.status().message());
+    }
+    if (sha256_hex(*bytes) != *sha) {
+      return invalid_input(where + ": file '" + *file +
+                           "' does not match its sha256 (corrupted or replaced)");
+    }
+    StatusOr<npy::Array> a = npy::parse(*bytes, *file);
+    if (!a.ok()) return invalid_input(where + ": " + a.status().message());
+    npy::Array want;
+    want.shape = shape;
+    if (a->dtype != dtype) {
+      return invalid_input(where + ": file '" + *file + "' has dtype " + npy::dtype_descr(a->dtype) +
+                           ", expected " + npy::dtype_descr(dtype));
+    }
+    if (a->shape != shape) {
+      return invalid_input(where + ": file '" + *file + "' is " + a->shape_string() + ", expected " +
+                           want.shape_string());
+    }
+    StatusOr<std::vector<int64_t>> declared = entry->integers("shape");
+    if (!declared.ok()) return declared.status();
+    if (*declared != shape) {
+      npy::Array d;
+      d.shape = *declared;
+      return invalid_input(entry->where("shape") + ": declared " + d.shape_string() + ", expected " +
+                           want.shape_string() + " from the dimensions");
+    }
+    return a;
+  }
+};
+
+StatusOr<Eigen::VectorXd> vector_of(const yaml::MapReader& m, std::string_view key, Eigen::Index k) {
+  StatusOr<std::vector<double>> v = m.numbers(key);
+  if (!v.ok()) return v.status();
+  if (static_cast<Eigen::Index>(v->size()) != k) {
+    return invalid_input(m.where(key) + ": " + std::to_string(v->size()) + " values, expected " +
+                         std::to_string(k) + " (one per component)");
+  }
+  return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v->data(), k));
+}
+
+Status load_signature(const yaml::MapReader& m, Eigen::Index k, expression::Signature& sig,
+                      expression::IcStats& stats) {
+  if (Status s = m.check_keys({"frames", "energy", "amplitude", "movement_energy"}); !s.ok()) {
+    return s;
+  }
+  StatusOr<int64_t> frames = m.integer("frames");
+  if (!frames.ok()) return frames.status();
+  sig.frames = *frames;
+  for (auto [key, target] : {std::pair<const char*, Eigen::VectorXd*>{"energy", &sig.energy},
+                             {"amplitude", &sig.amplitude},
+                             {"movement_energy", &stats.movement_energy}}) {
+    StatusOr<Eigen::VectorXd> v = vector_of(m, key, k);
+    if (!v.ok()) return v.status();
+    *target = std::move(*v);
+  }
+  return ok_status();
+}
+
+StatusOr<shape::ShapeModel> load_shape(const Loader& loader, const yaml::MapReader& arrays,
+                                       int64_t values, int64_t k, double total_variance) {
+  shape::ShapeModel s;
+  StatusOr<npy::Array> mean = loader.array(arrays, "shape_mean", npy::DType::kFloat32, {values});
+  if (!mean.ok()) return mean.status();
+  StatusOr<npy::Array> comps =
+      loader.array(arrays, "shape_components", npy::DType::kFloat32, {k, values});
+  if (!comps.ok()) return comps.status();
+  StatusOr<npy::Array> var =
+      loader.array(arrays, "shape_explained_variance", npy::DType::kFloat64, {k});
+  if (!var.ok()) return var.status();
+  s.mean = npy::to_matrix_f(*mean, "shape_mean")->col(0);
+  s.components = *npy::to_matrix_f(*comps, "shape_components");
+  s.explained_variance = npy::to_matrix(*var, "shape_explained_variance")->col(0);
+  s.total_variance = total_variance;
+  return s;
+}
+
+}  // namespace
+
+Status save_bundle(const Bundle& bundle, const fs::path& folder, const SaveOptions& options) {
+  const ExpressionModel& m = bundle.model;
+  if (Status s = check_model(m); !s.ok()) return s;
+  std::error_code ec;
+  if (fs::exists(folder, ec) && !options.overwrite) {
+    return invalid_input("'" + folder.string() + "' exists already; not overwriting it (use --force)");
+  }
+  const fs::path temp = temporary_folder(folder);
+  fs::remove_all(temp, ec);
+  if (!fs::create_directories(temp, ec) || ec) {
+    return io_error("cannot create '" + temp.string() + "': " + ec.message());
+  }
+  auto fail = [&](Status s) {
+    std::error_code ignored;
+    fs::remove_all(temp, ignored);
+    return s.with_context("saving '" + folder.string() + "'");
+  };
+
+  const Eigen::Index k = m.shape.size();
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "schema_version" << YAML::Value << kSchemaVersion;
+  out << YAML::Key << "kind" << YAML::Value << "exvis.expression";
+  out << YAML::Key << "expression" << YAML::Value << m.expression;
+  out << YAML::Key << "default_mode" << YAML::Value
+      << std::string(expression::transform_mode_name(bundle.default_mode));
+  out << YAML::Key << "dimensions" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "values" << YAML::Value << m.shape.dims();
+  out << YAML::Key << "points" << YAML::Value << m.shape.dims() / 3;
+  out << YAML::Key << "components" << YAML::Value << k << YAML::EndMap;
+
+  out << YAML::Key << "arrays" << YAML::Value << YAML::BeginMap;
+  Status st;
+  if (!options.shared_shape) st = emit_shape_arrays(out, temp, m.shape);
+  if (st.ok()) st = emit_array(out, temp, "ica_unmixing", npy::from_matrix(RowMatrixXd(m.unmixing)));
+  if (st.ok()) st = emit_array(out, temp, "ica_mixing", npy::from_matrix(RowMatrixXd(m.mixing)));
+  if (st.ok()) st = emit_array(out, temp, "ica_origin", npy::from_vector(m.origin));
+  if (st.ok() && !bundle.alignment.empty()) {
+    st = emit_array(out, temp, "alignment_reference", npy::from_vector(bundle.alignment.reference));
+  }
+  if (st.ok() && !bundle.topology.empty()) {
+    st = emit_array(out, temp, "triangles", triangles_array(bundle.topology));
+  }
+  if (!st.ok()) return fail(st);
+  out << YAML::EndMap;
+
+  out << YAML::Key << "shape_model" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "total_variance" << YAML::Value << exact(m.shape.total_variance);
+  if (options.shared_shape) {
+    // The shared folder is written once; later bundles check that they use the same model.
+    const fs::path shared_abs = fs::absolute(*options.shared_shape);
+    const fs::path shape_file = shared_abs / "shape.yaml";
+    std::error_code e2;
+    fs::create_directories(shared_abs, e2);
+    Status shape_status;
+    const fs::path scratch = temporary_folder(shared_abs / "scratch");
+    fs::create_directories(scratch, e2);
+    const std::string text = shape_yaml(scratch, m.shape, shape_status);
+    if (!shape_status.ok()) {
+      fs::remove_all(scratch, e2);
+      return fail(shape_status);
+    }
+    if (!fs::exists(shape_file, e2)) {
+      for (const auto& entry : fs::directory_iterator(scratch)) {
+        fs::rename(entry.path(), shared_abs / entry.path().filename(), e2);
+      }
+      if (Status w = write_file_atomically(shape_file, text); !w.ok()) return fail(w);
+    } else if (StatusOr<std::string> old = read_file(shape_file); !old.ok() || *old != text) {
+      fs::remove_all(scratch, e2);
+      return fail(invalid_input("shared shape model '" + shape_file.string() +
+                                "' differs from this bundle's shape model"));
+    }
+    fs::remove_all(scratch, e2);
+    const fs::path relative = fs::relative(shared_abs, fs::absolute(folder));
+    out << YAML::Key << "shared" << YAML::Value << relative.generic_string();
+    out << YAML::Key << "sha256" << YAML::Value << sha256_hex(text);
+  }
+  out << YAML::EndMap;
+
+  out << YAML::Key << "ica" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "origin"
+      << YAML::Value << std::string(expression::ica_origin_name(m.origin_convention)) << YAML::EndMap;
+  if (!bundle.alignment.empty()) {
+    out << YAML::Key << "alignment" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "fit_points" << YAML::Value << YAML::Flow << bundle.alignment.fit_points;
+    out << YAML::Key << "with_scale" << YAML::Value << bundle.alignment.with_scale << YAML::EndMap;
+  }
+  out << YAML::Key << "signatures" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "neutral" << YAML::Value;
+  emit_signature(out, m.neutral, m.neutral_stats);
+  out << YAML::Key << "expressive" << YAML::Value;
+  emit_signature(out, m.expressive, m.expressive_stats);
+  out << YAML::Key << "weights" << YAML::Value;
+  emit_numbers(out, m.weights);
+  out << YAML::Key << "flips" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (bool f : m.flips) out << f;
+  out << YAML::EndSeq << YAML::EndMap;
+  emit_training(out, bundle.provenance);
+  out << YAML::EndMap;
+  if (!out.good()) return fail(internal_error("yaml emitter: " + out.GetLastError()));
+  if (Status w = write_file_atomically(temp / "bundle.yaml", std::string(out.c_str()) + "\n"); !w.ok()) {
+    return fail(w);
+  }
+
+  // Move the finished folder into place; an old bundle is removed only after that works.
+  fs::path old;
+  if (fs::exists(folder, ec)) {
+    old = temporary_folder(folder);
+    old += ".old";
+    fs::rename(folder, old, ec);
+    if (ec) return fail(io_error("cannot move the old '" + folder.string() + "' aside: " + ec.message()));
+  }
+  fs::rename(temp, folder, ec);
+  if (ec) {
+    if (!old.empty()) fs::rename(old, folder, ec);
+    return fail(io_error("cannot rename '" + temp.string() + "' to '" + folder.string() + "'"));
+  }
+  if (!old.empty()) fs::remove_all(old, ec);
+  return ok_status();
+}
+
+StatusOr<Bundle> load_bundle(const fs::path& folder) {
+  const fs::path yaml_path = folder / "bundle.yaml";
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    return not_found("no bundle at '" + folder.string() + "' (expected a folder with bundle.yaml)");
+  }
+  StatusOr<yaml::MapReader> doc = yaml::MapReader::load_file(yaml_path);
+  if (!doc.ok()) return doc.status();
+  if (Status s = doc->check_keys({"schema_version", "kind", "expression", "default_mode",
+                                  "dimensions", "arrays", "shape_model", "ica", "alignment",
+                                  "signatures", "training"});
+      !s.ok()) {
+    return s;
+  }
+  StatusOr<int64_t> version = doc->integer("schema_version");
+  if (!version.ok()) return version.status();
+  if (*version != kSchemaVersion) {
+    return unsupported(doc->where("schema_version") + ": schema version " +
+                       std::to_string(*version) + " is not supported, this exvis reads version " +
+                       std::to_string(kSchemaVersion));
+  }
+  StatusOr<std::string> kind = doc->string("kind");
+  if (!kind.ok()) return kind.status();
+  if (*kind != "exvis.expression") {
+    return invalid_input(doc->where("kind") + ": expected 'exvis.expression', got '" + *kind + "'");
+  }
+  Bundle b;
+  ExpressionModel& m = b.model;
+  StatusOr<std::string> expression = doc->string("expression");
+  if (!expression.ok()) return expression.status();
+  m.expression = *expression;
+  if (auto mode = doc->optional_string("default_mode")) {
+    StatusOr<expression::TransformMode> parsed = expression::parse_transform_mode(*mode);
+    if (!parsed.ok()) return invalid_input(doc->where("default_mode") + ": " + parsed.status().message());
+    b.default_mode = *parsed;
+  }
+  StatusOr<yaml::MapReader> dims = doc->map("dimensions");
+  if (!dims.ok()) return dims.status();
+  StatusOr<int64_t> values = dims->integer("values");
+  if (!values.ok()) return values.status();
+  StatusOr<int64_t> k = dims->integer("components");
+  if (!k.ok()) return k.status();
+  if (*values <= 0 || *values % 3 != 0 || *k <= 0 || *k > *values) {
+    return invalid_input(dims->where("values") + ": " + std::to_string(*values) + " values and " +
+                         std::to_string(*k) +
+                         " components: expected a positive multiple of 3 and 1..values components");
+  }
+
+  StatusOr<yaml::MapReader> arrays = doc->map("arrays");
+  if (!arrays.ok()) return arrays.status();
+  StatusOr<yaml::MapReader> shape_info = doc->map("shape_model");
+  if (!shape_info.ok()) return shape_info.status();
+  StatusOr<double> total_variance = shape_info->number("total_variance");
+  if (!total_variance.ok()) return total_variance.status();
+  Loader loader{*doc, folder};
+  if (auto shared = shape_info->optional_string("shared")) {
+    const fs::path shared_folder = folder / *shared;
+    StatusOr<std::string> text = read_file(shared_folder / "shape.yaml");
+    if (!text.ok()) {
+      return invalid_input(shape_info->where("shared") + ": " + text.status().message());
+    }
+    StatusOr<std::string> sha = shape_info->string("sha256");
+    if (!sha.ok()) return sha.status();
+    if (sha256_hex(*text) != *sha) {
+      return invalid_input(shape_info->where("sha256") + ": the shared shape model '" +
+                           (shared_folder / "shape.yaml").string() + "' does not match its sha256");
+    }
+    StatusOr<yaml::MapReader> shape_doc =
+        yaml::MapReader::parse(*text, (shared_folder / "shape.yaml").string());
+    if (!shape_doc.ok()) return shape_doc.status();
+    StatusOr<yaml::MapReader> shape_arrays = shape_doc->map("arrays");
+    if (!shape_arrays.ok()) return shape_arrays.status();
+    Loader shared_loader{*shape_doc, shared_folder};
+    StatusOr<shape::ShapeModel> s = load_shape(shared_loader, *shape_arrays, *values, *k, *total_variance);
+    if (!s.ok()) return s.status();
+    m.shape = std::move(*s);
+  } else {
+    StatusOr<shape::ShapeModel> s = load_shape(loader, *arrays, *values, *k, *total_variance);
+    if (!s.ok()) return s.status();
+    m.shape = std::move(*s);
+  }
+  for (auto [key, target] : {std::pair<const char*, Eigen::MatrixXd*>{"ica_unmixing", &m.unmixing},
+                             {"ica_mixing", &m.mixing}}) {
+    StatusOr<npy::Array> a = loader.array(*arrays, key, npy::DType::kFloat64, {*k, *k});
+    if (!a.ok()) return a.status();
+    *target = *npy::to_matrix(*a, key);
+  }
+  StatusOr<npy::Array> origin = loader.array(*arrays, "ica_origin", npy::DType::kFloat64, {*k});
+  if (!origin.ok()) return origin.status();
+  m.origin = npy::to_matrix(*origin, "ica_origin")->col(0);
+  StatusOr<yaml::MapReader> ica_info = doc->map("ica");
+  if (!ica_info.ok()) return ica_info.status();
+  StatusOr<std::string> origin_name = ica_info->string("origin");
+  if (!origin_name.ok()) return origin_name.status();
+  StatusOr<expression::IcaOrigin> convention = expression::parse_ica_origin(*origin_name);
+  if (!convention.ok()) return invalid_input(ica_info->where("origin") + ": " + convention.status().message());
+  m.origin_convention = *convention;
+
+  if (arrays->has("alignment_reference")) {
+    StatusOr<npy::Array> ref =
+        loader.array(*arrays, "alignment_reference", npy::DType::kFloat32, {*values});
+    if (!ref.ok()) return ref.status();
+    b.alignment.reference = npy::to_matrix_f(*ref, "alignment_reference")->col(0);
+    StatusOr<yaml::MapReader> al = doc->map("alignment");
+    if (!al.ok()) return al.status();
+    StatusOr<std::vector<int64_t>> pts = al->integers("fit_points");
+    if (!pts.ok()) return pts.status();
+    for (int64_t p : *pts) {
+      if (p < 0 || p >= *values / 3) {
+        return invalid_input(al->where("fit_points") + ": point " + std::to_string(p) +
+                             " is outside the " + std::to_string(*values / 3) + " points");
+      }
+      b.alignment.fit_points.push_back(static_cast<int>(p));
+    }
+    StatusOr<bool> scale = al->boolean("with_scale");
+    if (!scale.ok()) return scale.status();
+    b.alignment.with_scale = *scale;
+  }
+  if (arrays->has("triangles")) {
+    StatusOr<yaml::MapReader> entry = arrays->map("triangles");
+    StatusOr<std::vector<int64_t>> shape = entry.ok() ? entry->integers("shape")
+                                                      : StatusOr<std::vector<int64_t>>(entry.status());
+    if (!shape.ok()) return shape.status();
+    if (shape->size() != 2 || (*shape)[1] != 3) {
+      return invalid_input(entry->where("shape") + ": expected [F, 3]");
+    }
+    StatusOr<npy::Array> tri = loader.array(*arrays, "triangles", npy::DType::kInt32, {(*shape)[0], 3});
+    if (!tri.ok()) return tri.status();
+    b.topology.triangles.resize((*shape)[0], 3);
+    std::memcpy(b.topology.triangles.data(), tri->data.data(), tri->data.size());
+    if (b.topology.triangles.size() > 0 &&
+        (b.topology.triangles.minCoeff() < 0 || b.topology.triangles.maxCoeff() >= *values / 3)) {
+      return invalid_input(doc->file() + ": arrays.triangles: vertex index outside 0.." +
+                           std::to_string(*values / 3 - 1));
+    }
+  }
+
+  StatusOr<yaml::MapReader> sigs = doc->map("signatures");
+  if (!sigs.ok()) return sigs.status();
+  for (auto [key, sig, stats] :
+       {std::tuple<const char*, expression::Signature*, expression::IcStats*>{
+            "neutral", &m.neutral, &m.neutral_stats},
+        {"expressive", &m.expressive, &m.expressive_stats}}) {
+    StatusOr<yaml::MapReader> s = sigs->map(key);
+    if (!s.ok()) return s.status();
+    if (Status st = load_signature(*s, *k, *sig, *stats); !st.ok()) return st;
+  }
+  StatusOr<Eigen::VectorXd> weights = vector_of(*sigs, "weights", *k);
+  if (!weights.ok()) return weights.status();
+  m.weights = std::move(*weights);
+  StatusOr<YAML::Node> flips_node = sigs->node()["flips"] ? StatusOr<YAML::Node>(sigs->node()["flips"])
+                                                         : StatusOr<YAML::Node>(invalid_input(
+                                                               sigs->where("flips") + ": missing"));
+  if (!flips_node.ok()) return flips_node.status();
+  if (!flips_node->IsSequence() || static_cast<int64_t>(flips_node->size()) != *k) {
+    return invalid_input(sigs->where("flips") + ": expected a list of " + std::to_string(*k) +
+                         " true/false values");
+  }
+  for (const YAML::Node& f : *flips_node) {
+    const std::string s = f.IsScalar() ? f.Scalar() : "";
+    if (s != "true" && s != "false") {
+      return invalid_input(yaml::location(doc->file(), f) + ": signatures.flips: expected true or false");
+    }
+    m.flips.push_back(s == "true");
+  }
+
+  if (doc->has("training")) {
+    StatusOr<yaml::MapReader> t = doc->map("training");
+    if (!t.ok()) return t.status();
+    if (auto v = t->optional_string("exvis_version")) b.provenance.exvis_version = *v;
+    if (auto d = t->optional_string("date")) b.provenance.date = *d;
+    if (t->has("neutral_frames")) b.provenance.neutral_frames = t->integer("neutral_frames").ok() ? *t->integer("neutral_frames") : 0;
+    if (t->has("expressive_frames")) b.provenance.expressive_frames = t->integer("expressive_frames").ok() ? *t->integer("expressive_frames") : 0;
+    if (t->has("pairs")) {
+      StatusOr<std::vector<yaml::MapReader>> pairs = t->maps("pairs");
+      if (!pairs.ok()) return pairs.status();
+      for (const yaml::MapReader& p : *pairs) {
+        PairRecord r;
+        r.name = p.optional_string("name").value_or("");
+        for (auto [key, target] : {std::pair<const char*, InputFile*>{"neutral", &r.neutral},
+                                   {"expressive", &r.expressive}}) {
+          if (StatusOr<yaml::MapReader> f = p.map(key); f.ok()) {
+            target->path = f->optional_string("path").value_or("");
+            target->sha256 = f->optional_string("sha256").value_or("");
+          }
+        }
+        b.provenance.pairs.push_back(std::move(r));
+      }
+    }
+    if (StatusOr<yaml::MapReader> ica = t->map("ica"); ica.ok()) {
+      if (StatusOr<int64_t> it = ica->integer("iterations"); it.ok()) b.provenance.ica_iterations = static_cast<int>(*it);
+      if (StatusOr<bool> c = ica->boolean("converged"); c.ok()) b.provenance.ica_converged = *c;
+    }
+  }
+  return b;
+}
+
+Status check_compatible(const Bundle& bundle, const fs::path& folder, const Sequence& sequence) {
+  if (sequence.frames.cols() != bundle.model.shape.dims()) {
+    return invalid_input(folder.string() + ": the shape model has " +
+                         std::to_string(bundle.model.shape.dims()) + " values per frame (" +
+                         std::to_string(bundle.model.shape.dims() / 3) + " points), the sequence '" +
+                         sequence.name + "' has " + std::to_string(sequence.frames.cols()));
+  }
+  return ok_status();
+}
+
+std::string describe_bundle(const Bundle& b) {
+  const ExpressionModel& m = b.model;
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "expression      %s (default mode %s)\n", m.expression.c_str(),
+                std::string(expression::transform_mode_name(b.default_mode)).c_str());
+  out += line;
+  std::snprintf(line, sizeof line, "frames          %d values (%d points), %s\n", m.shape.dims(),
+                m.shape.dims() / 3, b.topology.empty() ? "no triangles" : (std::to_string(b.topology.triangles.rows()) + " triangles").c_str());
+  out += line;
+  std::snprintf(line, sizeof line, "shape model     %d components, %.1f %% of the variance\n",
+                m.shape.size(), 100.0 * m.shape.explained_fraction());
+  out += line;
+  std::snprintf(line, sizeof line, "ICA             origin %s\n",
+                std::string(expression::ica_origin_name(m.origin_convention)).c_str());
+  out += line;
+  std::snprintf(line, sizeof line, "training        %zu pairs, %ld neutral + %ld expressive frames, exvis %s, %s\n",
+                b.provenance.pairs.size(), b.provenance.neutral_frames,
+                b.provenance.expressive_frames, b.provenance.exvis_version.c_str(),
+                b.provenance.date.c_str());
+  out += line;
+  out += "signatures (per-frame means, paper eq. 5-7):\n";
+  out += "  IC    e_neutral  e_expressive    a_neutral  a_expressive   weight  flip\n";
+  for (int j = 0; j < m.components(); ++j) {
+    std::snprintf(line, sizeof line, "  %2d  %10.4f  %12.4f  %11.4f  %12.4f  %7.3f  %s\n", j,
+                  m.neutral.energy(j), m.expressive.energy(j), m.neutral.amplitude(j),
+                  m.expressive.amplitude(j), m.weights(j), m.flips[j] ? "yes" : "no");
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace exvis::bundle

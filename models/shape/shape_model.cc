@@ -1,0 +1,880 @@
+// PCA shape model: frame statistics, the exact and randomized solvers, projection and
+// reconstruction kernels (paper eq. 1 and 4).
+//
+// Both solvers see the centred frames as one matrix A (s x L, s = min(T, 3n)): A = X_c when
+// there are fewer frames than values (blocks of A = a few columns of X, all frames), A = X_c^T
+// otherwise (blocks = a few whole frames). A block is centred in double while it is copied into
+// a small buffer, so the data are never copied whole and no cancellation between X and the
+// mean enters the products. The small side carries the basis: the Gram matrix A A^T is s x s.
+#include "models/shape/shape_model.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <tbb/blocked_range.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+namespace exvis::shape {
+namespace {
+
+using Eigen::Index;
+using Precision = PcaOptions::Precision;
+using Solver = PcaOptions::Solver;
+
+template <typename S>
+using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+template <typename S>
+using RowMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <typename S>
+using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+
+// Every reducing pass splits its blocks into this many fixed chunks, sums each chunk in block
+// order into its own accumulator and adds the accumulators in chunk order, so the result does
+// not depend on the number of threads or on how they were scheduled.
+constexpr int kChunks = 8;
+// The exact solver's s x s accumulators are large: two chunks (one per core here).
+constexpr int kGramChunks = 2;
+// Bytes of one packed block of A; it is read twice per pass and should stay in cache meanwhile.
+constexpr Index kBlockBytes = Index{1} << 20;
+// A component whose variance is at most this fraction of the largest has none: its direction
+// would be rounding noise.
+constexpr double kZeroVariance = 1e-10;
+// Relative residual that float rounding leaves for a component of variance lambda_j, as a
+// multiple of lambda_1 / lambda_j (measured: about 3e-8 on face-like data, 2e-8 on the oracle).
+constexpr double kFloatFloor = 3e-8;
+// Variance-fraction selection forgives this much rounding in the cumulative sum, so that a
+// fraction of 1 keeps the components that carry variance and no more.
+constexpr double kFractionSlack = 1e-12;
+
+// "value 2004 (vertex 668, y)" for 3n columns; "value 7" otherwise.
+std::string value_name(Index column, Index dims) {
+  std::string name = "value " + std::to_string(column);
+  if (dims % 3 == 0) {
+    static constexpr std::array<const char*, 3> kAxes = {"x", "y", "z"};
+    name += " (vertex " + std::to_string(column / 3) + ", " + kAxes[column % 3] + ")";
+  }
+  return name;
+}
+
+Status first_non_finite(const Eigen::Ref<const Frames>& x) {
+  for (Index t = 0; t < x.rows(); ++t) {
+    for (Index c = 0; c < x.cols(); ++c) {
+      const float v = x(t, c);
+      if (!std::isfinite(v)) {
+        return invalid_input("frame " + std::to_string(t) + ", " + value_name(c, x.cols()) +
+                             " is " + (std::isnan(v) ? "nan" : "inf") +
+                             ": frames must be finite");
+      }
+    }
+  }
+  return internal_error("frame statistics are not finite but every value is");
+}
+
+struct FrameStats {
+  Eigen::VectorXd mean;          // 3n
+  double total_variance = 0.0;   // sum of the per-value variances, ddof = 1
+};
+
+// Mean and total variance from the sums of x - x_0 and (x - x_0)^2 over the frames; a NaN or Inf
+// anywhere has made its column's sums non-finite, and only then are the frames scanned for it.
+StatusOr<FrameStats> stats_from_sums(const Eigen::Ref<const Frames>& x, const Eigen::ArrayXd& s1,
+                                     const Eigen::ArrayXd& s2) {
+  if (!s1.allFinite() || !s2.allFinite()) return first_non_finite(x);
+  FrameStats stats;
+  const double n = static_cast<double>(x.rows());
+  stats.mean = x.row(0).transpose().cast<double>() + (s1 / n).matrix();
+  stats.total_variance = ((s2 - s1.square() / n).max(0.0) / (n - 1.0)).sum();
+  if (!(stats.total_variance > 0.0)) {
+    return numerical_error("the " + std::to_string(x.rows()) +
+                           " frames are all the same (total variance 0): a shape model needs "
+                           "frames that differ");
+  }
+  return stats;
+}
+
+// One pass over the frames: the mean and the variances, accumulated in double as deviations
+// from the first frame (no cancellation for data far from the origin).
+StatusOr<FrameStats> frame_stats(const Eigen::Ref<const Frames>& x) {
+  const Index frames = x.rows();
+  const Index dims = x.cols();
+  Eigen::ArrayXd s1 = Eigen::ArrayXd::Zero(dims);
+  Eigen::ArrayXd s2 = Eigen::ArrayXd::Zero(dims);
+  const Eigen::ArrayXd first = x.row(0).transpose().cast<double>().array();
+  // Columns are independent, so any split gives the same sums.
+  tbb::parallel_for(tbb::blocked_range<Index>(0, dims, 2048), [&](const auto& range) {
+    const Index c0 = range.begin();
+    const Index w = range.size();
+    auto sum = s1.segment(c0, w);
+    auto sum_sq = s2.segment(c0, w);
+    const auto origin = first.segment(c0, w);
+    Eigen::ArrayXd v(w);
+    for (Index t = 1; t < frames; ++t) {
+      v = x.row(t).segment(c0, w).transpose().cast<double>().array() - origin;
+      sum += v;
+      sum_sq += v.square();
+    }
+  });
+  return stats_from_sums(x, s1, s2);
+}
+
+// Running sums of x - x_0 (x_0 = the first frame) and of its square, per value, in double.
+struct ShiftSums {
+  double* sum = nullptr;
+  double* sum_sq = nullptr;
+};
+
+// The centred frames as A (s x L), handed out block by block (see the file comment).
+template <typename S>
+class CentredBlocks {
+ public:
+  // `shift` is subtracted from every frame: the mean, or (for a first pass that computes the
+  // statistics) the first frame.
+  CentredBlocks(const Eigen::Ref<const Frames>& x, const Eigen::VectorXd& shift)
+      : x_(x), shift_(shift.cast<S>()), by_columns_(x.rows() <= x.cols()) {
+    const Index per_line = by_columns_ ? x.rows() : x.cols();
+    const Index fit = std::max<Index>(1, kBlockBytes / (per_line * Index{sizeof(S)}));
+    // Column blocks: whole 64-byte lines of each frame; frame blocks: as many frames as fit.
+    width_ = by_columns_ ? std::min(large(), std::max<Index>(16, fit / 16 * 16))
+                         : std::min(large(), fit);
+    blocks_ = (large() + width_ - 1) / width_;
+  }
+  void set_shift(const Eigen::VectorXd& shift) { shift_ = shift.cast<S>(); }
+
+  bool by_columns() const { return by_columns_; }
+  Index small() const { return by_columns_ ? x_.rows() : x_.cols(); }
+  Index large() const { return by_columns_ ? x_.cols() : x_.rows(); }
+  Index blocks() const { return blocks_; }
+  Index buffer_size() const { return small() * width_; }
+  // Blocks [chunk_begin(c), chunk_begin(c + 1)) form chunk c of `chunks`.
+  Index chunk_begin(int c, int chunks) const { return blocks_ * c / chunks; }
+
+  // Packs block b of A (frames minus the shift) into `buffer` and calls f(a, first): a is the
+  // s x w block, `first` its first index along L. In float the shift is rounded to float
+  // first: the offset that leaves is the same for every frame (along 1, which the solvers
+  // remove). With `sums` (and the first frame as the shift) the block's values are also added
+  // to sums (indexed by value: a column block adds to its own columns only).
+  template <typename F>
+  void visit(Index b, S* buffer, F&& f, const ShiftSums* sums = nullptr) const {
+    const Index first = b * width_;
+    const Index w = std::min(width_, large() - first);
+    const Index stride = x_.outerStride();
+    if (by_columns_) {
+      // Each frame's few values lie in another page: fetch kAhead frames ahead.
+      constexpr Index kAhead = 12;
+      const S* m = shift_.data() + first;
+      for (Index t = 0; t < x_.rows(); ++t) {
+        const float* in = x_.data() + t * stride + first;
+        if (t + kAhead < x_.rows()) {
+          for (Index j = 0; j < w; j += 16) __builtin_prefetch(in + kAhead * stride + j);
+        }
+        S* out = buffer + t * w;
+        if (sums != nullptr) {
+          pack_with_sums(in, m, out, sums->sum + first, sums->sum_sq + first, w);
+        } else {
+          for (Index j = 0; j < w; ++j) out[j] = static_cast<S>(in[j]) - m[j];
+        }
+      }
+      f(Eigen::Map<const RowMat<S>>(buffer, x_.rows(), w), first);
+    } else {
+      for (Index r = 0; r < w; ++r) {
+        const float* in = x_.data() + (first + r) * stride;
+        S* out = buffer + r * x_.cols();
+        if (sums != nullptr) {
+          pack_with_sums(in, shift_.data(), out, sums->sum, sums->sum_sq, x_.cols());
+        } else {
+          for (Index j = 0; j < x_.cols(); ++j) out[j] = static_cast<S>(in[j]) - shift_[j];
+        }
+      }
+      f(Eigen::Map<const Mat<S>>(buffer, x_.cols(), w), first);
+    }
+  }
+
+ private:
+  // out = in - shift; the difference of two floats is exact in double, so the sums are too.
+  static void pack_with_sums(const float* in, const S* shift, S* out, double* sum,
+                             double* sum_sq, Index n) {
+    for (Index j = 0; j < n; ++j) {
+      const double v = static_cast<double>(in[j]) - static_cast<double>(shift[j]);
+      sum[j] += v;
+      sum_sq[j] += v * v;
+      out[j] = static_cast<S>(v);
+    }
+  }
+
+  const Eigen::Ref<const Frames>& x_;
+  Vec<S> shift_;
+  bool by_columns_;
+  Index width_ = 1;
+  Index blocks_ = 0;
+};
+
+// The kept count: a request, or the variance fraction to reach.
+struct Target {
+  Index components = 0;  // 0: by fraction
+  double fraction = 1.0;
+};
+
+// Smallest m whose leading values (descending, in A A^T units) reach fraction * trace; the
+// count stops before the first value without variance (so a fraction of 1 keeps exactly the
+// components that carry variance). 0 when `values` do not reach it and may not be all.
+Index count_for_fraction(const Eigen::VectorXd& values, double fraction, double trace) {
+  const double goal = fraction * trace * (1.0 - kFractionSlack);
+  double sum = 0.0;
+  for (Index j = 0; j < values.size(); ++j) {
+    if (!(values(j) > kZeroVariance * values(0))) return j;
+    sum += values(j);
+    if (sum >= goal) return j + 1;
+  }
+  return 0;
+}
+
+Status check_variances(const Eigen::VectorXd& values, Index k, Index frames) {
+  for (Index j = 0; j < k; ++j) {
+    if (!(values(j) > kZeroVariance * values(0))) {
+      return numerical_error("component " + std::to_string(j + 1) + " of " + std::to_string(k) +
+                             " has no variance: the " + std::to_string(frames) +
+                             " frames span only " + std::to_string(j) +
+                             " dimensions, keep at most " + std::to_string(j) + " components");
+    }
+  }
+  return ok_status();
+}
+
+// Unit-norm, mutually orthogonal rows (modified Gram-Schmidt in order, which keeps the leading
+// directions), then each row signed so that its entry of largest magnitude is positive.
+void finish_components(RowMatrixXd& v) {
+  for (Index j = 0; j < v.rows(); ++j) {
+    for (Index i = 0; i < j; ++i) v.row(j) -= v.row(i).dot(v.row(j)) * v.row(i);
+    v.row(j).normalize();
+    Index at = 0;
+    v.row(j).cwiseAbs().maxCoeff(&at);
+    if (v(j, at) < 0.0) v.row(j) = -v.row(j);
+  }
+}
+
+// Eigenpairs of a symmetric matrix (lower triangle read), largest first.
+void descending_eigen(const Eigen::MatrixXd& h, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(h);
+  values = solver.eigenvalues().reverse();
+  vectors = solver.eigenvectors().rowwise().reverse();
+}
+
+struct Solution {
+  RowMatrixXd components;        // k x 3n, not yet finished (finish_components)
+  Eigen::VectorXd values;        // k, eigenvalues of A A^T (variance x (T - 1))
+};
+
+// Exact solver: the s x s Gram matrix of A in double, all its eigenpairs, then the kept ones.
+StatusOr<Solution> exact_solve(const Eigen::Ref<const Frames>& x, const FrameStats& stats,
+                               const Target& target, PcaFitInfo& info) {
+  const CentredBlocks<double> blocks(x, stats.mean);
+  const Index s = blocks.small();
+  std::array<Eigen::MatrixXd, kGramChunks> gram;
+  tbb::parallel_for(0, kGramChunks, [&](int c) {
+    gram[c] = Eigen::MatrixXd::Zero(s, s);
+    Vec<double> buffer(blocks.buffer_size());
+    for (Index b = blocks.chunk_begin(c, kGramChunks); b < blocks.chunk_begin(c + 1, kGramChunks);
+         ++b) {
+      blocks.visit(b, buffer.data(), [&](const auto& a, Index) {
+        gram[c].selfadjointView<Eigen::Lower>().rankUpdate(a);
+      });
+    }
+  });
+  ++info.passes;
+  for (int c = 1; c < kGramChunks; ++c) gram[0] += gram[c];
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  descending_eigen(gram[0], values, vectors);
+  gram = {};
+
+  const double trace = stats.total_variance * static_cast<double>(x.rows() - 1);
+  Index k = target.components;
+  if (k == 0) k = count_for_fraction(values, target.fraction, trace);
+  if (k == 0) k = std::min<Index>(values.size(), x.rows() - 1);
+  if (Status st = check_variances(values, k, x.rows()); !st.ok()) return st;
+
+  Solution out;
+  out.values = values.head(k);
+  out.components.resize(k, x.cols());
+  if (!blocks.by_columns()) {
+    out.components = vectors.leftCols(k).transpose();
+    return out;
+  }
+  // Right singular vectors v_j = A^T u_j / sigma_j, block by block (disjoint columns).
+  const Eigen::MatrixXd scaled =
+      vectors.leftCols(k) * out.values.cwiseSqrt().cwiseInverse().asDiagonal();
+  tbb::enumerable_thread_specific<Vec<double>> buffers(
+      [&] { return Vec<double>(blocks.buffer_size()); });
+  tbb::parallel_for(Index{0}, blocks.blocks(), [&](Index b) {
+    blocks.visit(b, buffers.local().data(), [&](const auto& a, Index first) {
+      out.components.middleCols(first, a.cols()).noalias() = scaled.transpose() * a;
+    });
+  });
+  ++info.passes;
+  return out;
+}
+
+// Orthonormal basis of the columns of m (thin Householder QR).
+Eigen::MatrixXd orthonormal(const Eigen::MatrixXd& m) {
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(m.rows(), m.cols());
+}
+
+Eigen::MatrixXd gaussian(Index rows, Index cols, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd m(rows, cols);
+  for (Index j = 0; j < cols; ++j) {
+    for (Index i = 0; i < rows; ++i) m(i, j) = normal(rng);
+  }
+  return m;
+}
+
+// Where a float run of the randomized solver hands over to a double one.
+struct Subspace {
+  Eigen::MatrixXd start;  // s x b orthonormal start block; empty: a random one
+  int passes = 0;         // passes over the frames so far
+};
+
+enum class Outcome { kConverged, kPrecisionLimited };
+
+template <typename S>
+struct PassScratch {
+  Vec<S> block;  // one packed block of A
+  Mat<S> w;      // its W_b when W is not kept
+};
+
+// One pass over A for an orthonormal block Q (s x b): for each block of A, W_b = A_b^T Q and
+// Y += A_b W_b while A_b is in cache, so Y = A A^T Q. W = A^T Q goes to columns
+// [w_col, w_col + b) of *w when w is given.
+// With `sums` (one per chunk) the pass also accumulates the frame statistics.
+template <typename S>
+void power_pass(const CentredBlocks<S>& blocks,
+                tbb::enumerable_thread_specific<PassScratch<S>>& scratch,
+                std::array<Mat<S>, kChunks>& partial, const Eigen::MatrixXd& q, Mat<S>* w,
+                Index w_col, Eigen::MatrixXd& y,
+                const std::array<ShiftSums, kChunks>* sums = nullptr) {
+  const Index s = blocks.small();
+  const Index b = q.cols();
+  const Mat<S> qs = q.cast<S>();
+  tbb::parallel_for(0, kChunks, [&](int c) {
+    PassScratch<S>& local = scratch.local();
+    local.block.resize(blocks.buffer_size());
+    partial[c].setZero(s, b);
+    for (Index i = blocks.chunk_begin(c, kChunks); i < blocks.chunk_begin(c + 1, kChunks); ++i) {
+      blocks.visit(i, local.block.data(), [&](const auto& a, Index first) {
+        if (w != nullptr) {
+          auto wb = w->block(first, w_col, a.cols(), b);
+          wb.noalias() = a.transpose() * qs;
+          partial[c].noalias() += a * wb;
+        } else {
+          local.w.resize(a.cols(), b);
+          local.w.noalias() = a.transpose() * qs;
+          partial[c].noalias() += a * local.w;
+        }
+      }, sums != nullptr ? &(*sums)[c] : nullptr);
+    }
+  });
+  y = partial[0].template cast<double>();
+  for (int c = 1; c < kChunks; ++c) y += partial[c].template cast<double>();
+  // G 1 = 0 for A = X_c: what Y has along 1 comes from the shift (the rounding of the float
+  // mean, or the first frame in a first pass; Q is orthogonal to 1).
+  if (blocks.by_columns()) y.rowwise() -= y.colwise().mean();
+}
+
+// Orthonormal basis of the columns of z after removing their part in span(basis) (twice, which
+// is enough in floating point); columns that vanish come back as orthonormal fill-ins.
+Eigen::MatrixXd orthonormal_complement(Eigen::MatrixXd z, const Eigen::MatrixXd& basis) {
+  for (int twice = 0; twice < 2; ++twice) z -= basis * (basis.transpose() * z);
+  Eigen::MatrixXd q = orthonormal(z);
+  q -= basis * (basis.transpose() * q);
+  return orthonormal(q);
+}
+
+// Randomized block Krylov iteration (Halko, Martinsson & Tropp 2011, sec. 4.3-4.5; Musco &
+// Musco 2015) on G = A A^T with a Rayleigh-Ritz step after every pass. The basis K grows by one
+// block a pass: the residuals G u - theta u of the leading Ritz vectors, orthogonalised against
+// K, so span(K) is the block Krylov space of the random start. The Rayleigh-Ritz step uses
+// everything computed so far (G K and A^T K are kept), which converges in fewer passes than
+// subspace iteration's last block alone. When K reaches its size limit it restarts from its
+// leading Ritz vectors, whose G K and A^T K are combinations of the stored ones (no extra pass).
+// Components: v_j = A^T K u_j / sqrt(theta_j) for A = X_c, K u_j for A = X_c^T.
+//
+// Without statistics yet (stats.mean empty), the first pass computes them: it shifts the frames
+// by the first frame x_0 instead of the mean. For A = X_c that changes A A^T Q only along 1
+// (Q is orthogonal to 1), which is removed; for A = X_c^T it adds T c c^T Q, c = mean - x_0,
+// which is subtracted once the mean is known.
+template <typename S>
+StatusOr<Outcome> krylov_solve(const Eigen::Ref<const Frames>& x, FrameStats& stats,
+                               const Target& target, const PcaOptions& options,
+                               Subspace& state, Solution& out, PcaFitInfo& info) {
+  const bool first_pass_stats = stats.mean.size() == 0;
+  const Eigen::VectorXd first_frame = x.row(0).transpose().cast<double>();
+  CentredBlocks<S> blocks(x, first_pass_stats ? first_frame : stats.mean);
+  const bool keep_w = blocks.by_columns();
+  const Index s = blocks.small();
+  const Index large = blocks.large();
+  const Index s_max = std::min<Index>(x.rows() - 1, x.cols());  // rank of the centred frames
+  const bool by_fraction = target.components == 0;
+  // The basis may grow while its storage (K, G K in double, A^T K in S) stays under 256 MB.
+  const Index column_bytes = 2 * s * Index{sizeof(double)} +
+                             (keep_w ? 2 * large * Index{sizeof(S)} : 0);
+  const Index memory_cap = std::max<Index>(2, (Index{256} << 20) / column_bytes);
+  // Block size b; the basis holds up to four blocks. Blocks of half the rank or more: one
+  // block of the whole rank makes the first Rayleigh-Ritz step exact.
+  auto block_for = [&](Index kept) {
+    const Index b = std::min(s_max, kept + options.oversampling);
+    return 2 * b > std::min(s_max, memory_cap) ? std::min(s_max, memory_cap) : b;
+  };
+  auto basis_limit = [&](Index b) { return std::max(b, std::min({s_max, 4 * b, memory_cap})); };
+  Index b = block_for(by_fraction ? std::min<Index>(s_max, 10) : target.components);
+
+  std::mt19937_64 rng(options.seed);
+  auto random_block = [&](Index cols) {
+    Eigen::MatrixXd z = gaussian(s, cols, rng);
+    if (blocks.by_columns()) z.rowwise() -= z.colwise().mean();  // A^T 1 = 0: stay off 1
+    return z;
+  };
+  Eigen::MatrixXd q = state.start.size() > 0 ? state.start : orthonormal(random_block(b));
+  b = q.cols();
+
+  tbb::enumerable_thread_specific<PassScratch<S>> scratch;
+  std::array<Mat<S>, kChunks> partial;
+  Eigen::MatrixXd basis(s, 0);   // K, orthonormal columns
+  Eigen::MatrixXd g_basis(s, 0); // G K
+  Mat<S> w_basis;                // A^T K (A = X_c only)
+  Mat<S> w_spare;                // where a restart writes the combined A^T K
+  Index m = 0;                   // columns of K
+  Eigen::MatrixXd y;
+  Eigen::VectorXd theta;
+  Eigen::MatrixXd u;
+  double previous_worst = std::numeric_limits<double>::infinity();
+  double reference_worst = previous_worst;  // progress is a halving of this
+  int stalled_steps = 0;
+  int steps_since_growth = 0;
+  for (;;) {
+    const Index nb = q.cols();
+    if (keep_w && w_basis.cols() < m + nb) w_basis.conservativeResize(large, basis_limit(b));
+    if (first_pass_stats && m == 0 && state.passes == 0) {
+      // Sums per value: one set for column blocks (each owns its columns), one per chunk for
+      // frame blocks, added in chunk order.
+      const Index sets = blocks.by_columns() ? 1 : kChunks;
+      std::vector<Eigen::ArrayXd> s1(sets, Eigen::ArrayXd::Zero(x.cols()));
+      std::vector<Eigen::ArrayXd> s2(sets, Eigen::ArrayXd::Zero(x.cols()));
+      std::array<ShiftSums, kChunks> sums;
+      for (int c = 0; c < kChunks; ++c) sums[c] = {s1[c % sets].data(), s2[c % sets].data()};
+      power_pass<S>(blocks, scratch, partial, q, keep_w ? &w_basis : nullptr, m, y, &sums);
+      for (Index i = 1; i < sets; ++i) {
+        s1[0] += s1[i];
+        s2[0] += s2[i];
+      }
+      StatusOr<FrameStats> computed = stats_from_sums(x, s1[0], s2[0]);
+      if (!computed.ok()) return computed.status();
+      stats = *std::move(computed);
+      if (!blocks.by_columns()) {
+        const Eigen::VectorXd c = stats.mean - first_frame;
+        y -= static_cast<double>(x.rows()) * c * (c.transpose() * q);
+      }
+      blocks.set_shift(stats.mean);
+    } else {
+      power_pass<S>(blocks, scratch, partial, q, keep_w ? &w_basis : nullptr, m, y);
+    }
+    ++info.passes;
+    ++state.passes;
+    basis.conservativeResize(s, m + nb);
+    basis.rightCols(nb) = q;
+    g_basis.conservativeResize(s, m + nb);
+    g_basis.rightCols(nb) = y;
+    m += nb;
+
+    // Rayleigh-Ritz on span(K): H = K^T G K.
+    Eigen::MatrixXd h = basis.transpose() * g_basis;
+    h = 0.5 * (h + h.transpose()).eval();
+    descending_eigen(h, theta, u);
+    const Eigen::MatrixXd gu = g_basis * u;
+    const Eigen::MatrixXd ku = basis * u;
+    const Eigen::MatrixXd r = gu - ku * theta.asDiagonal();
+    const Eigen::VectorXd residual = r.colwise().norm().transpose();
+
+    const double trace = stats.total_variance * static_cast<double>(x.rows() - 1);
+    Index k = target.components;
+    if (by_fraction) k = count_for_fraction(theta, target.fraction, trace);
+    const bool fraction_short = by_fraction && k == 0;
+    if (fraction_short) k = m;  // not reached yet: every Ritz pair must converge and more come
+    // Components without variance count as converged: check_variances reports them.
+    double worst = 0.0;
+    for (Index j = 0; j < std::min(k, m); ++j) {
+      if (theta(j) > kZeroVariance * theta(0)) {
+        worst = std::max(worst, residual(j) / (options.tolerance * theta(j)));
+      }
+    }
+    info.block_size = static_cast<int>(m);
+    info.max_relative_residual = worst * options.tolerance;
+
+    if (!(fraction_short && m < s_max) && worst <= 1.0) {
+      if (Status st = check_variances(theta, k, x.rows()); !st.ok()) return st;
+      out.values = theta.head(k);
+      if (keep_w) {
+        // v_j = A^T K u_j / sqrt(theta_j), in fixed column blocks.
+        const Mat<S> combine =
+            (u.leftCols(k) * out.values.cwiseSqrt().cwiseInverse().asDiagonal()).cast<S>();
+        out.components.resize(k, large);
+        constexpr Index kRows = 4096;
+        tbb::parallel_for(Index{0}, (large + kRows - 1) / kRows, [&](Index i) {
+          const Index r0 = i * kRows;
+          const Index n = std::min(kRows, large - r0);
+          out.components.middleCols(r0, n) =
+              (combine.transpose() * w_basis.block(r0, 0, n, m).transpose())
+                  .template cast<double>();
+        });
+      } else {
+        out.components = ku.leftCols(k).transpose();
+      }
+      return Outcome::kConverged;
+    }
+    if (state.passes >= options.max_iterations) {
+      Index at = 0;
+      while (at + 1 < k && residual(at) <= options.tolerance * theta(at)) ++at;
+      return not_converged(
+          "randomized pca did not converge in " + std::to_string(options.max_iterations) +
+          " passes: component " + std::to_string(at + 1) + " has relative residual " +
+          std::to_string(residual(at) / theta(at)) + " > tolerance " +
+          std::to_string(options.tolerance) + " (raise max_iterations or use the exact solver)");
+    }
+
+    // A residual that falls slowly (eigenvalues close to those just past the block): a larger
+    // block; more components wanted by the fraction: a larger block. A float residual that no
+    // longer falls has hit float rounding: hand over to double.
+    const double rate = worst / previous_worst;
+    previous_worst = worst;
+    if (worst < 0.5 * reference_worst) {
+      reference_worst = worst;
+      stalled_steps = 0;
+    } else {
+      ++stalled_steps;
+    }
+    ++steps_since_growth;
+    const double predicted = rate < 1.0 ? std::log(worst) / -std::log(rate)
+                                        : std::numeric_limits<double>::infinity();
+    if constexpr (std::is_same_v<S, float>) {
+      // Float rounding leaves a relative residual of about kFloatFloor theta_1 / theta_j; hand
+      // over at once when that is far above the tolerance, or when the residual stopped falling.
+      const double floor = kFloatFloor * theta(0) / std::max(theta(std::min(k, m) - 1), 1e-300);
+      if ((m > nb && floor > 100.0 * options.tolerance) || stalled_steps >= 3) {
+        state.start = ku.leftCols(std::min(b, m));
+        return Outcome::kPrecisionLimited;
+      }
+    }
+    Index next_b = b;
+    if (k + options.oversampling > b) next_b = block_for(k);
+    if (fraction_short || (steps_since_growth >= 3 && predicted > 12.0)) {
+      next_b = std::max(next_b, block_for(2 * b));
+    }
+    if (next_b > b) {
+      b = next_b;
+      steps_since_growth = 0;
+      stalled_steps = 0;
+      previous_worst = std::numeric_limits<double>::infinity();
+      reference_worst = previous_worst;
+    }
+    // Restart from the leading Ritz vectors when the next block would not fit.
+    const Index limit = basis_limit(b);
+    if (m + b > limit) {
+      const Index keep = std::max<Index>(0, std::min(m, limit - b));
+      basis = ku.leftCols(keep);
+      g_basis = gu.leftCols(keep);
+      if (keep_w) {
+        w_spare.resize(large, std::max(limit, w_basis.cols()));
+        const Mat<S> combine = u.leftCols(keep).cast<S>();
+        constexpr Index kRows = 4096;
+        tbb::parallel_for(Index{0}, (large + kRows - 1) / kRows, [&](Index i) {
+          const Index r0 = i * kRows;
+          const Index n = std::min(kRows, large - r0);
+          w_spare.block(r0, 0, n, keep).noalias() = w_basis.block(r0, 0, n, m) * combine;
+        });
+        std::swap(w_basis, w_spare);
+      }
+      m = keep;
+    }
+    // Next block: the residuals of the leading Ritz vectors (random columns if fewer).
+    const Index from_r = std::min(b, r.cols());
+    Eigen::MatrixXd z(s, std::min(b, s_max - m));
+    const Index take = std::min(from_r, z.cols());
+    z.leftCols(take) = r.leftCols(take);
+    if (z.cols() > take) z.rightCols(z.cols() - take) = random_block(z.cols() - take);
+    q = orthonormal_complement(z, basis);
+  }
+}
+
+// Fills `stats` in its first pass.
+StatusOr<Solution> randomized(const Eigen::Ref<const Frames>& x, FrameStats& stats,
+                              const Target& target, const PcaOptions& options, PcaFitInfo& info) {
+  const bool single = options.precision == Precision::kFloat ||
+                      (options.precision == Precision::kAuto &&
+                       static_cast<int64_t>(x.rows()) * x.cols() >= kFloatMinValues);
+  Subspace state;
+  Solution out;
+  if (single) {
+    info.single_precision = true;
+    StatusOr<Outcome> outcome = krylov_solve<float>(x, stats, target, options, state, out, info);
+    if (!outcome.ok()) return outcome.status();
+    if (*outcome == Outcome::kConverged) return out;
+    if (options.precision == Precision::kFloat) {
+      return not_converged("randomized pca in float stalled at relative residual " +
+                           std::to_string(info.max_relative_residual) + " > tolerance " +
+                           std::to_string(options.tolerance) +
+                           ": the kept components are too weak for float arithmetic (use "
+                           "precision kDouble or kAuto, or a larger tolerance)");
+    }
+    info.single_precision = false;
+  }
+  StatusOr<Outcome> outcome = krylov_solve<double>(x, stats, target, options, state, out, info);
+  if (!outcome.ok()) return outcome.status();
+  return out;
+}
+
+Status check_options(const Eigen::Ref<const Frames>& frames, const PcaOptions& o) {
+  const Index s_max = std::min<Index>(frames.rows() - 1, frames.cols());
+  if (o.components < 0) {
+    return invalid_input("components must be >= 0 (0 = choose by variance_fraction), got " +
+                         std::to_string(o.components));
+  }
+  if (o.components > s_max) {
+    return invalid_input(std::to_string(o.components) + " components requested, but " +
+                         std::to_string(frames.rows()) + " frames of " +
+                         std::to_string(frames.cols()) + " values allow at most " +
+                         std::to_string(s_max) + " (min(T - 1, 3n))");
+  }
+  if (o.components == 0 && !(o.variance_fraction > 0.0 && o.variance_fraction <= 1.0)) {
+    return invalid_input("variance_fraction must be in (0, 1], got " +
+                         std::to_string(o.variance_fraction));
+  }
+  if (o.oversampling < 0) {
+    return invalid_input("oversampling must be >= 0, got " + std::to_string(o.oversampling));
+  }
+  if (o.max_iterations < 1) {
+    return invalid_input("max_iterations must be >= 1, got " + std::to_string(o.max_iterations));
+  }
+  if (!(o.tolerance > 0.0 && o.tolerance < 1.0)) {
+    return invalid_input("tolerance must be in (0, 1), got " + std::to_string(o.tolerance));
+  }
+  return ok_status();
+}
+
+// ---- reconstruction kernel: out = mean + sum_c b_c P_c, two frames at a time ----
+
+using Packet = Eigen::internal::packet_traits<float>::type;
+constexpr Index kPacket = Eigen::internal::packet_traits<float>::size;
+constexpr int kMaxGroup = 12;      // coefficients per sweep: 2 x 12 broadcasts fit in registers
+constexpr Index kTile = 1024;      // columns of P (K x 4 KB) kept in L1/L2 while frames sweep them
+constexpr Index kFrameBlock = 64;  // frames that share one read of P
+
+// out_f = start_f + sum_{c < K} coef_f[c] * comp[c] over n columns, for two frames f. start is
+// the mean (first group of coefficients) or the frame's own partial sums (later groups).
+template <int K>
+void combine_pair(const float* comp, Index comp_stride, const float* start0, const float* start1,
+                  const float* coef0, const float* coef1, float* out0, float* out1, Index n) {
+  using Eigen::internal::ploadu;
+  using Eigen::internal::pmadd;
+  using Eigen::internal::pset1;
+  using Eigen::internal::pstoreu;
+  Packet b0[K];  // NOLINT: a std::array of SIMD types drops their alignment attributes
+  Packet b1[K];  // NOLINT
+  for (int c = 0; c < K; ++c) {
+    b0[c] = pset1<Packet>(coef0[c]);
+    b1[c] = pset1<Packet>(coef1[c]);
+  }
+  Index j = 0;
+  for (; j + kPacket <= n; j += kPacket) {
+    Packet a0 = ploadu<Packet>(start0 + j);
+    Packet a1 = ploadu<Packet>(start1 + j);
+    for (int c = 0; c < K; ++c) {
+      const Packet p = ploadu<Packet>(comp + c * comp_stride + j);
+      a0 = pmadd(p, b0[c], a0);
+      a1 = pmadd(p, b1[c], a1);
+    }
+    pstoreu(out0 + j, a0);
+    pstoreu(out1 + j, a1);
+  }
+  for (; j < n; ++j) {
+    float a0 = start0[j];
+    float a1 = start1[j];
+    for (int c = 0; c < K; ++c) {
+      a0 += coef0[c] * comp[c * comp_stride + j];
+      a1 += coef1[c] * comp[c * comp_stride + j];
+    }
+    out0[j] = a0;
+    out1[j] = a1;
+  }
+}
+
+using CombineFn = void (*)(const float*, Index, const float*, const float*, const float*,
+                           const float*, float*, float*, Index);
+
+template <int... K>
+constexpr std::array<CombineFn, sizeof...(K)> combine_table(std::integer_sequence<int, K...>) {
+  return {&combine_pair<K + 1>...};
+}
+constexpr std::array<CombineFn, kMaxGroup> kCombine =
+    combine_table(std::make_integer_sequence<int, kMaxGroup>());
+
+// Frames [f0, f1) x columns [c0, c1) of out = mean + B P^T (f1 - f0 <= kFrameBlock).
+void reconstruct_block(const ShapeModel& model, const Eigen::Ref<const Eigen::MatrixXd>& coef,
+                       Eigen::Ref<Frames>& out, Index f0, Index f1, Index c0, Index c1) {
+  const Index k = model.size();
+  const Index stride = model.components.outerStride();
+  std::array<float, kFrameBlock * kMaxGroup> b;
+  for (Index j0 = c0; j0 < c1; j0 += kTile) {
+    const Index n = std::min(kTile, c1 - j0);
+    const float* mean = model.mean.data() + j0;
+    if (k == 0) {
+      for (Index f = f0; f < f1; ++f) out.row(f).segment(j0, n) = model.mean.segment(j0, n);
+    }
+    for (Index g0 = 0; g0 < k; g0 += kMaxGroup) {
+      const Index group = std::min<Index>(kMaxGroup, k - g0);
+      for (Index f = f0; f < f1; ++f) {
+        for (Index c = 0; c < group; ++c) {
+          b[(f - f0) * kMaxGroup + c] = static_cast<float>(coef(f, g0 + c));
+        }
+      }
+      const CombineFn combine = kCombine[group - 1];
+      const float* comp = model.components.data() + g0 * stride + j0;
+      for (Index f = f0; f < f1; f += 2) {
+        const Index g = std::min(f + 1, f1 - 1);  // an odd last frame is paired with itself
+        const float* start0 = g0 == 0 ? mean : &out(f, j0);
+        const float* start1 = g0 == 0 ? mean : &out(g, j0);
+        combine(comp, stride, start0, start1, &b[(f - f0) * kMaxGroup],
+                &b[(g - f0) * kMaxGroup], &out(f, j0), &out(g, j0), n);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double ShapeModel::explained_fraction() const {
+  return total_variance > 0.0 ? explained_variance.sum() / total_variance : 0.0;
+}
+
+Status ShapeModel::check_frames(const Eigen::Ref<const Frames>& frames,
+                                const std::string& what) const {
+  if (frames.cols() != dims()) {
+    return invalid_input(what + ": " + std::to_string(frames.cols()) +
+                         " values a frame, the shape model expects " + std::to_string(dims()));
+  }
+  return ok_status();
+}
+
+Status ShapeModel::check_coefficients(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,
+                                      const std::string& what) const {
+  if (coefficients.cols() != size()) {
+    return invalid_input(what + ": " + std::to_string(coefficients.cols()) +
+                         " coefficients a frame, the shape model has " + std::to_string(size()) +
+                         " components");
+  }
+  return ok_status();
+}
+
+Eigen::MatrixXd ShapeModel::project(const Eigen::Ref<const Frames>& frames) const {
+  const Index count = frames.rows();
+  const Index d = dims();
+  const Index k = size();
+  Eigen::MatrixXd b(count, k);
+  constexpr Index kRows = 16;
+  constexpr Index kCols = 2048;
+  const Index blocks = (count + kRows - 1) / kRows;
+  // Fixed frame blocks: every frame's coefficients are summed the same way whatever the split.
+  tbb::parallel_for(Index{0}, blocks, [&](Index block) {
+    const Index f0 = block * kRows;
+    const Index rows = std::min(kRows, count - f0);
+    RowMatrixXf centred(rows, std::min(kCols, d));
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(rows, k);
+    for (Index j0 = 0; j0 < d; j0 += kCols) {
+      const Index n = std::min(kCols, d - j0);
+      auto c = centred.leftCols(n);
+      c.noalias() = frames.block(f0, j0, rows, n).rowwise() - mean.segment(j0, n).transpose();
+      sum.noalias() += (c * components.middleCols(j0, n).transpose()).cast<double>();
+    }
+    b.middleRows(f0, rows) = sum;
+  });
+  return b;
+}
+
+void ShapeModel::reconstruct(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,
+                             Eigen::Ref<Frames> out) const {
+  const Index count = coefficients.rows();
+  const Index d = dims();
+  const Index frame_blocks = (count + kFrameBlock - 1) / kFrameBlock;
+  // Few frames: split the columns too, so both cores work.
+  const Index column_parts = frame_blocks >= 8 ? 1 : 8;
+  const Index part = ((d + column_parts - 1) / column_parts + kTile - 1) / kTile * kTile;
+  tbb::parallel_for(
+      tbb::blocked_range2d<Index>(0, frame_blocks, 1, 0, (d + part - 1) / part, 1),
+      [&](const tbb::blocked_range2d<Index>& r) {
+        for (Index fb = r.rows().begin(); fb < r.rows().end(); ++fb) {
+          for (Index cp = r.cols().begin(); cp < r.cols().end(); ++cp) {
+            reconstruct_block(*this, coefficients, out, fb * kFrameBlock,
+                              std::min(count, (fb + 1) * kFrameBlock), cp * part,
+                              std::min(d, (cp + 1) * part));
+          }
+        }
+      });
+}
+
+Frames ShapeModel::reconstruct(const Eigen::Ref<const Eigen::MatrixXd>& coefficients) const {
+  Frames out(coefficients.rows(), dims());
+  reconstruct(coefficients, out);
+  return out;
+}
+
+StatusOr<ShapeModel> fit_shape_model(const Eigen::Ref<const Frames>& frames,
+                                     const PcaOptions& options, PcaFitInfo* info) {
+  if (frames.rows() < 2) {
+    return invalid_input("a shape model needs at least 2 frames, got " +
+                         std::to_string(frames.rows()));
+  }
+  if (frames.cols() < 1) return invalid_input("frames have no values (0 columns)");
+  if (Status st = check_options(frames, options); !st.ok()) return st;
+
+  PcaFitInfo local_info;
+  PcaFitInfo& fit_info = info != nullptr ? *info : local_info;
+  fit_info = PcaFitInfo{};
+  const Target target{options.components, options.variance_fraction};
+  const Index s = std::min(frames.rows(), frames.cols());
+  Solver solver = options.solver;
+  if (solver == Solver::kAuto) {
+    solver = s <= kExactMaxDimension ? Solver::kExact : Solver::kRandomized;
+  }
+  fit_info.solver = solver;
+  FrameStats stats;
+  StatusOr<Solution> solution = Solution{};
+  if (solver == Solver::kExact) {
+    StatusOr<FrameStats> computed = frame_stats(frames);
+    if (!computed.ok()) return computed.status();
+    ++fit_info.passes;
+    stats = *std::move(computed);
+    solution = exact_solve(frames, stats, target, fit_info);
+  } else {
+    solution = randomized(frames, stats, target, options, fit_info);
+  }
+  if (!solution.ok()) return solution.status();
+
+  finish_components(solution->components);
+  ShapeModel model;
+  model.mean = stats.mean.cast<float>();
+  model.components = solution->components.cast<float>();
+  model.explained_variance = solution->values / static_cast<double>(frames.rows() - 1);
+  model.total_variance = stats.total_variance;
+  return model;
+}
+
+}  // namespace exvis::shape
