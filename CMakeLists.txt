@@ -7,6 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -50,7 +51,7 @@ endif()
 # Eigen: let Eigen vectorise but keep it single-threaded; exvis parallelises with oneTBB.
 target_compile_definitions(exvis_options INTERFACE EIGEN_DONT_PARALLELIZE EXVIS_VERSION="${PROJECT_VERSION}")
 target_include_directories(exvis_options INTERFACE
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/exvis>)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/exvis>)
 
 add_subdirectory(base)
 add_subdirectory(models)
@@ -71,3 +72,21 @@ if(EXVIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Installation: the exvis command, and the headers and libraries that node plugins build against
+# (find_package(exvis) -> exvis::exvis_pipeline; see examples/smooth_plugin).
+include(CMakePackageConfigHelpers)
+file(STRINGS ${PROJECT_SOURCE_DIR}/pipeline/plugin.h EXVIS_ABI_LINE REGEX "kAbiVersion = [0-9]+")
+string(REGEX MATCH "[0-9]+" EXVIS_ABI_VERSION "${EXVIS_ABI_LINE}")
+install(TARGETS exvis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS exvis_options exvis_base exvis_pipeline EXPORT exvisTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY base pipeline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/exvis
+        FILES_MATCHING PATTERN "*.h" PATTERN "examples" EXCLUDE)
+install(EXPORT exvisTargets NAMESPACE exvis:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/exvis)
+configure_package_config_file(cmake/exvisConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/exvisConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/exvis)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/exvisConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/exvisConfig.cmake ${PROJECT_BINARY_DIR}/exvisConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/exvis)

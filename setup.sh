@@ -31,6 +31,19 @@ install_missing() {
   fi
 }
 
+# The Khronos glTF validator (npm gltf-validator), installed beside the project for the tests.
+install_validator() {
+  if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    packages+=(nodejs npm)
+    install_missing
+  fi
+  local dir=formats/tools/gltf_validator
+  if [[ ! -f $dir/node_modules/gltf-validator/package.json ]]; then
+    echo "exvis setup: installing the Khronos glTF validator (npm) in $dir"
+    npm install --prefix "$dir" --no-package-lock --no-audit --no-fund --loglevel=error
+  fi
+}
+
 jobs=$(nproc 2>/dev/null || echo 2)
 
 build() {  # build PRESET
@@ -53,6 +66,7 @@ case "${1:-demo}" in
     ;;
   test)
     install_missing
+    install_validator
     run_tests ci
     run_tests asan
     ;;

@@ -85,7 +85,7 @@ void run_fit(benchmark::State& state, const FastIcaOptions& options, bool single
     }
     benchmark::DoNotOptimize(fit->unmixing.data());
   }
-  state.counters["iterations"] = fit->iterations;
+  state.counters["ica_iterations"] = fit->iterations;
   state.counters["converged"] = fit->converged ? 1 : 0;
   if (write_result) {
     if (const auto dir = shared_input_dir()) {

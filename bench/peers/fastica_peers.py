@@ -9,7 +9,6 @@ the same sources up to order and scale.
 import argparse
 import json
 import os
-import statistics
 import subprocess
 import sys
 import time
@@ -18,6 +17,11 @@ import warnings
 import numpy as np
 
 DIMENSIONS = 20
+# scikit-learn's defaults, which are also exvis's FastIcaOptions defaults used by BM_FastIca.
+TOL = 1e-4
+MAX_ITER = 200
+# An Amari index above this between two fits means they found different sources.
+AGREEMENT_LIMIT = 1e-2
 
 
 def mixture(n, seed=2024):
@@ -75,8 +79,7 @@ def time_exvis(bench, work, n, repeats):
         sys.exit(f'fastica_peers.py: exvis benchmark failed: {runs[:1]}')
     seconds = min(b['real_time'] for b in runs) / 1e3  # reported in ms
     w = np.load(os.path.join(work, f'exvis_W_{n}.npy'))
-    return seconds, int(runs[0]['iterations_counter'] if 'iterations_counter' in runs[0]
-                        else runs[0]['iterations']), w
+    return seconds, int(runs[0]['ica_iterations']), w
 
 
 def main():
@@ -86,8 +89,6 @@ def main():
     parser.add_argument('--work', required=True)
     parser.add_argument('--sizes', default='10000,100000')
     parser.add_argument('--repeats', type=int, default=5)
-    parser.add_argument('--tol', type=float, default=1e-4)
-    parser.add_argument('--max-iter', type=int, default=200)
     args = parser.parse_args()
 
     rows = []
@@ -98,19 +99,19 @@ def main():
         x.astype('<f8').tofile(raw)  # row-major N x 20, for R
 
         ex_s, ex_it, ex_w = time_exvis(args.bench, args.work, n, args.repeats)
-        peers = [('scikit-learn', *time_sklearn(x, args.tol, args.max_iter, args.repeats))]
+        peers = [('scikit-learn', *time_sklearn(x, TOL, MAX_ITER, args.repeats))]
         for method in ('C', 'R'):
             peers.append((f'R fastICA "{method}"',
-                          *time_r(args.rscript, raw, n, method, args.tol, args.max_iter,
-                                  args.repeats, args.work)))
+                          *time_r(args.rscript, raw, n, method, TOL, MAX_ITER, args.repeats,
+                                  args.work)))
         rows.append((n, 'exvis', ex_s, ex_it, 0.0))
         for name, seconds, iterations, w in peers:
             rows.append((n, name, seconds, iterations, amari(ex_w @ np.linalg.pinv(w))))
         fastest = min(p[1] for p in peers)
         rows.append((n, 'fastest peer / exvis', fastest / ex_s, None, None))
 
-    print(f'FastICA, parallel, logcosh, N x {DIMENSIONS}, tol {args.tol:g}, max_iter '
-          f'{args.max_iter}; best of {args.repeats} runs (wall clock)')
+    print(f'FastICA, parallel, logcosh, N x {DIMENSIONS}, tol {TOL:g}, max_iter {MAX_ITER}; '
+          f'best of {args.repeats} runs (wall clock)')
     print(f'{"N":>7}  {"implementation":<22} {"time":>10} {"iter":>5} {"ratio":>7} '
           f'{"Amari vs exvis":>15}')
     exvis_time = {}
@@ -120,8 +121,9 @@ def main():
         if iterations is None:
             print(f'{n:>7}  {name:<22} {"":>10} {"":>5} {value:>6.1f}x')
             continue
+        note = '  <- other sources' if agreement > AGREEMENT_LIMIT else ''
         print(f'{n:>7}  {name:<22} {value * 1e3:>8.1f}ms {iterations:>5} '
-              f'{value / exvis_time[n]:>6.1f}x {agreement:>15.2e}')
+              f'{value / exvis_time[n]:>6.1f}x {agreement:>15.2e}{note}')
 
 
 if __name__ == '__main__':

@@ -13,8 +13,9 @@ Peers, each in its own process so that its peak memory is its own:
   NumPy reconstruction mean + b @ P, fresh output each call and into a reused buffer.
 Times are the best of REPEATS runs. Peak memory is the peak resident set during the fit above
 the resident set before it (Linux VmHWM after a reset through /proc/self/clear_refs).
-Accuracy: each fit's components against arpack's (ARPACK to machine precision, tol=0) as
-1 - |cos| per component, and its explained variances relative to arpack's.
+Accuracy: each fit's components against those of the first solver listed (default arpack:
+ARPACK to machine precision, tol=0) as the largest 1 - |cos| over the components, and its
+explained variances relative to that solver's.
 """
 import argparse
 import json
@@ -77,8 +78,8 @@ def fit_one(args):
                       "data_mib": x.nbytes / 2.0**20}))
 
 
-def time_numpy_reconstruction(work, repeats):
-    comps = np.load(os.path.join(work, "sk_arpack_components.npy")).astype(np.float32)
+def time_numpy_reconstruction(work, reference, repeats):
+    comps = np.load(os.path.join(work, f"sk_{reference}_components.npy")).astype(np.float32)
     rng = np.random.default_rng(3)
     mean = rng.standard_normal(comps.shape[1]).astype(np.float32)
     frames = 5000
@@ -121,7 +122,7 @@ def run_exvis(bench, input_path, work):
 def accuracy(components, ev, ref_components, ref_ev):
     cos = np.abs(np.sum(components * ref_components, axis=1)) / (
         np.linalg.norm(components, axis=1) * np.linalg.norm(ref_components, axis=1))
-    return float(np.max(1.0 - cos)), float(np.max(np.abs(ev / ref_ev - 1.0)))
+    return float(max(0.0, np.max(1.0 - cos))), float(np.max(np.abs(ev / ref_ev - 1.0)))
 
 
 def main():
@@ -154,7 +155,8 @@ def main():
                                "--bench", args.bench], check=True, capture_output=True,
                               text=True)
         peers.append(json.loads(done.stdout.strip().splitlines()[-1]))
-    numpy_rates = time_numpy_reconstruction(args.work, args.repeats)
+    reference = peers[0]["solver"]
+    numpy_rates = time_numpy_reconstruction(args.work, reference, args.repeats)
 
     print("exvis ...", file=sys.stderr)
     runs, out_dir = run_exvis(args.bench, input_path, args.work)
@@ -162,8 +164,8 @@ def main():
     exvis_seconds = fit["real_time"] / 1e3
     data_mib = peers[0]["data_mib"]
 
-    ref_c = np.load(os.path.join(args.work, "sk_arpack_components.npy"))
-    ref_ev = np.load(os.path.join(args.work, "sk_arpack_ev.npy"))
+    ref_c = np.load(os.path.join(args.work, f"sk_{reference}_components.npy"))
+    ref_ev = np.load(os.path.join(args.work, f"sk_{reference}_ev.npy"))
     rows = []
     for p in peers:
         c = np.load(os.path.join(args.work, f"sk_{p['solver']}_components.npy"))
@@ -178,7 +180,7 @@ def main():
     print(f"\nPCA fit, {args.frames} x {args.dims} float32 ({data_mib:.0f} MiB), "
           f"{COMPONENTS} components, best of {args.repeats}")
     print(f"{'':22s}{'time s':>9s}{'x exvis':>9s}{'extra MiB':>11s}{'peak/data':>11s}"
-          f"{'1-|cos| vs arpack':>19s}{'ev rel vs arpack':>18s}")
+          f"{'1-|cos| vs ' + reference:>19s}{'ev rel vs ' + reference:>18s}")
     for name, seconds, extra, cos_err, ev_err in rows:
         print(f"{name:22s}{seconds:9.3f}{seconds / exvis_seconds:9.1f}{extra:11.0f}"
               f"{(data_mib + extra) / data_mib:11.2f}{cos_err:19.1e}{ev_err:18.1e}")

@@ -558,8 +558,13 @@ StatusOr<Bundle> load_bundle(const fs::path& folder) {
     if (!t.ok()) return t.status();
     if (auto v = t->optional_string("exvis_version")) b.provenance.exvis_version = *v;
     if (auto d = t->optional_string("date")) b.provenance.date = *d;
-    if (t->has("neutral_frames")) b.provenance.neutral_frames = t->integer("neutral_frames").ok() ? *t->integer("neutral_frames") : 0;
-    if (t->has("expressive_frames")) b.provenance.expressive_frames = t->integer("expressive_frames").ok() ? *t->integer("expressive_frames") : 0;
+    for (auto [key, target] : {std::pair<const char*, long*>{"neutral_frames", &b.provenance.neutral_frames},
+                               {"expressive_frames", &b.provenance.expressive_frames}}) {
+      if (!t->has(key)) continue;
+      StatusOr<int64_t> n = t->integer(key);
+      if (!n.ok()) return n.status();
+      *target = static_cast<long>(*n);
+    }
     if (t->has("pairs")) {
       StatusOr<std::vector<yaml::MapReader>> pairs = t->maps("pairs");
       if (!pairs.ok()) return pairs.status();

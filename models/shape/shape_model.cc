@@ -3,9 +3,11 @@
 //
 // Both solvers see the centred frames as one matrix A (s x L, s = min(T, 3n)): A = X_c when
 // there are fewer frames than values (blocks of A = a few columns of X, all frames), A = X_c^T
-// otherwise (blocks = a few whole frames). A block is centred in double while it is copied into
-// a small buffer, so the data are never copied whole and no cancellation between X and the
-// mean enters the products. The small side carries the basis: the Gram matrix A A^T is s x s.
+// otherwise (blocks = a few whole frames). A block is centred while it is copied into a small
+// buffer (about 1 MB, in the arithmetic of the pass), so the frames are never copied whole and
+// no cancellation between X and the mean enters the products; both products of a power step
+// use the block while it is in cache, so a step reads the frames once. The small side carries
+// the basis: the Gram matrix A A^T is s x s.
 #include "models/shape/shape_model.h"
 
 #include <algorithm>
@@ -19,6 +21,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#if defined(__AVX__)
+#include <immintrin.h>  // non-temporal stores for large reconstructions
+#endif
 #include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -44,13 +49,16 @@ using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 constexpr int kChunks = 8;
 // The exact solver's s x s accumulators are large: two chunks (one per core here).
 constexpr int kGramChunks = 2;
-// Bytes of one packed block of A; it is read twice per pass and should stay in cache meanwhile.
-constexpr Index kBlockBytes = Index{1} << 20;
+// Bytes of one packed block of A; it is read twice per pass and should stay in cache meanwhile
+// (measured on 5,000 x 70,110 frames: 4 MB blocks, 832 bytes of each frame, pack 40 % faster
+// than 1 MB blocks with the same products).
+constexpr Index kBlockBytes = Index{4} << 20;
 // A component whose variance is at most this fraction of the largest has none: its direction
 // would be rounding noise.
 constexpr double kZeroVariance = 1e-10;
 // Relative residual that float rounding leaves for a component of variance lambda_j, as a
-// multiple of lambda_1 / lambda_j (measured: about 3e-8 on face-like data, 2e-8 on the oracle).
+// multiple of lambda_1 / lambda_j (measured: float passes stall at about 2e-8 lambda_1 /
+// lambda_j on the scikit-learn oracle, whose noise components are 1e-7 of the first).
 constexpr double kFloatFloor = 3e-8;
 // Variance-fraction selection forgives this much rounding in the cumulative sum, so that a
 // fraction of 1 keeps the components that carry variance and no more.
@@ -133,7 +141,15 @@ struct ShiftSums {
   double* sum_sq = nullptr;
 };
 
-// The centred frames as A (s x L), handed out block by block (see the file comment).
+// Rounds n up to whole 64-byte lines of S.
+template <typename S>
+Index padded(Index n) {
+  constexpr Index kLine = 64 / Index{sizeof(S)};
+  return (n + kLine - 1) / kLine * kLine;
+}
+
+// The centred frames as A (s x L), handed out block by block (see the file comment). A packed
+// block is column-major with 64-byte aligned columns, `ld()` apart.
 template <typename S>
 class CentredBlocks {
  public:
@@ -141,8 +157,8 @@ class CentredBlocks {
   // statistics) the first frame.
   CentredBlocks(const Eigen::Ref<const Frames>& x, const Eigen::VectorXd& shift)
       : x_(x), shift_(shift.cast<S>()), by_columns_(x.rows() <= x.cols()) {
-    const Index per_line = by_columns_ ? x.rows() : x.cols();
-    const Index fit = std::max<Index>(1, kBlockBytes / (per_line * Index{sizeof(S)}));
+    ld_ = padded<S>(small());
+    const Index fit = std::max<Index>(1, kBlockBytes / (ld_ * Index{sizeof(S)}));
     // Column blocks: whole 64-byte lines of each frame; frame blocks: as many frames as fit.
     width_ = by_columns_ ? std::min(large(), std::max<Index>(16, fit / 16 * 16))
                          : std::min(large(), fit);
@@ -153,67 +169,105 @@ class CentredBlocks {
   bool by_columns() const { return by_columns_; }
   Index small() const { return by_columns_ ? x_.rows() : x_.cols(); }
   Index large() const { return by_columns_ ? x_.cols() : x_.rows(); }
+  Index ld() const { return ld_; }
   Index blocks() const { return blocks_; }
-  Index buffer_size() const { return small() * width_; }
+  Index buffer_size() const { return ld_ * width_; }
   // Blocks [chunk_begin(c), chunk_begin(c + 1)) form chunk c of `chunks`.
   Index chunk_begin(int c, int chunks) const { return blocks_ * c / chunks; }
 
-  // Packs block b of A (frames minus the shift) into `buffer` and calls f(a, first): a is the
-  // s x w block, `first` its first index along L. In float the shift is rounded to float
-  // first: the offset that leaves is the same for every frame (along 1, which the solvers
-  // remove). With `sums` (and the first frame as the shift) the block's values are also added
-  // to sums (indexed by value: a column block adds to its own columns only).
+  using Block = Eigen::Map<const Mat<S>, Eigen::Unaligned, Eigen::OuterStride<>>;
+
+  // Packs block b of A (frames minus the shift) into `buffer` (aligned, buffer_size()) and calls
+  // f(a, first): a is the s x w block, `first` its first index along L. In float the shift is
+  // rounded to float first: the offset that leaves is the same for every frame (along 1, which
+  // the solvers remove). With `sums` (and the first frame as the shift) the block's values are
+  // also added to sums (indexed by value: a column block adds to its own columns only).
   template <typename F>
   void visit(Index b, S* buffer, F&& f, const ShiftSums* sums = nullptr) const {
     const Index first = b * width_;
     const Index w = std::min(width_, large() - first);
     const Index stride = x_.outerStride();
     if (by_columns_) {
-      // Each frame's few values lie in another page: fetch kAhead frames ahead.
-      constexpr Index kAhead = 12;
+      // A few values of each frame, transposed: frames become rows of the block. Each frame's
+      // values lie in another page, so they are fetched kAhead frames ahead.
+      constexpr Index kAhead = 16;
+      const Index frames = x_.rows();
       const S* m = shift_.data() + first;
-      for (Index t = 0; t < x_.rows(); ++t) {
-        const float* in = x_.data() + t * stride + first;
-        if (t + kAhead < x_.rows()) {
-          for (Index j = 0; j < w; j += 16) __builtin_prefetch(in + kAhead * stride + j);
+      for (Index t0 = 0; t0 < frames; t0 += kPacketRows) {
+        const Index rows = std::min(kPacketRows, frames - t0);
+        for (Index r = 0; r < rows; ++r) {
+          if (t0 + r + kAhead < frames) {
+            const float* ahead = x_.data() + (t0 + r + kAhead) * stride + first;
+            for (Index j = 0; j < w; j += 16) __builtin_prefetch(ahead + j);
+          }
+          if (sums != nullptr) {
+            add_sums(x_.data() + (t0 + r) * stride + first, m, sums->sum + first,
+                     sums->sum_sq + first, w);
+          }
         }
-        S* out = buffer + t * w;
-        if (sums != nullptr) {
-          pack_with_sums(in, m, out, sums->sum + first, sums->sum_sq + first, w);
-        } else {
-          for (Index j = 0; j < w; ++j) out[j] = static_cast<S>(in[j]) - m[j];
-        }
+        transpose_rows(x_.data() + t0 * stride + first, stride, m, rows, w, buffer + t0);
       }
-      f(Eigen::Map<const RowMat<S>>(buffer, x_.rows(), w), first);
     } else {
       for (Index r = 0; r < w; ++r) {
         const float* in = x_.data() + (first + r) * stride;
-        S* out = buffer + r * x_.cols();
-        if (sums != nullptr) {
-          pack_with_sums(in, shift_.data(), out, sums->sum, sums->sum_sq, x_.cols());
-        } else {
-          for (Index j = 0; j < x_.cols(); ++j) out[j] = static_cast<S>(in[j]) - shift_[j];
-        }
+        S* out = buffer + r * ld_;
+        if (sums != nullptr) add_sums(in, shift_.data(), sums->sum, sums->sum_sq, x_.cols());
+        for (Index j = 0; j < x_.cols(); ++j) out[j] = static_cast<S>(in[j]) - shift_[j];
       }
-      f(Eigen::Map<const Mat<S>>(buffer, x_.cols(), w), first);
     }
+    f(Block(buffer, small(), w, Eigen::OuterStride<>(ld_)), first);
   }
 
  private:
-  // out = in - shift; the difference of two floats is exact in double, so the sums are too.
-  static void pack_with_sums(const float* in, const S* shift, S* out, double* sum,
-                             double* sum_sq, Index n) {
+  using Packet = typename Eigen::internal::packet_traits<S>::type;
+  static constexpr Index kPacketRows = Eigen::internal::packet_traits<S>::size;
+
+  // The difference of two floats is exact in double, so the sums are too.
+  static void add_sums(const float* in, const S* shift, double* sum, double* sum_sq, Index n) {
     for (Index j = 0; j < n; ++j) {
       const double v = static_cast<double>(in[j]) - static_cast<double>(shift[j]);
       sum[j] += v;
       sum_sq[j] += v * v;
-      out[j] = static_cast<S>(v);
+    }
+  }
+
+  // out(t, j) = in[t * stride + j] - shift[j] for t < rows, j < w, into the block's column-major
+  // layout (out points at row 0 of column 0). Whole square tiles go through registers.
+  void transpose_rows(const float* in, Index stride, const S* shift, Index rows, Index w,
+                      S* out) const {
+    Index j0 = 0;
+    if constexpr (std::is_same_v<S, float>) {
+      if (rows == kPacketRows) {
+        using Eigen::internal::ploadu;
+        for (; j0 + kPacketRows <= w; j0 += kPacketRows) {
+          // A block of SIMD registers; GCC notes that the template argument drops the vector
+          // type's alignment attribute, which Eigen's own code does the same way.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+          Eigen::internal::PacketBlock<Packet, kPacketRows> tile;
+#pragma GCC diagnostic pop
+          const Packet m = ploadu<Packet>(shift + j0);
+          for (Index r = 0; r < kPacketRows; ++r) {
+            tile.packet[r] = Eigen::internal::psub(ploadu<Packet>(in + r * stride + j0), m);
+          }
+          Eigen::internal::ptranspose(tile);
+          for (Index k = 0; k < kPacketRows; ++k) {
+            Eigen::internal::pstore(out + (j0 + k) * ld_, tile.packet[k]);
+          }
+        }
+      }
+    }
+    for (Index j = j0; j < w; ++j) {
+      for (Index r = 0; r < rows; ++r) {
+        out[j * ld_ + r] = static_cast<S>(in[r * stride + j]) - shift[j];
+      }
     }
   }
 
   const Eigen::Ref<const Frames>& x_;
   Vec<S> shift_;
   bool by_columns_;
+  Index ld_ = 0;
   Index width_ = 1;
   Index blocks_ = 0;
 };
@@ -353,10 +407,135 @@ struct PassScratch {
   Mat<S> w;      // its W_b when W is not kept
 };
 
+// ---- float kernels of a power step on a packed block (column-major, aligned columns) ----
+// They do what Eigen's general products do here at about twice the speed: the products are
+// thin (b = components + oversampling columns), which Eigen's kernels handle poorly.
+
+using FloatPacket = Eigen::internal::packet_traits<float>::type;
+constexpr Index kFloatPacket = Eigen::internal::packet_traits<float>::size;
+
+// out(i, j) = a(:, i) . q(:, j) over s rows, for I x J pairs (columns aligned, ld apart).
+template <int I, int J>
+void dot_tile(const float* a, Index lda, const float* q, Index ldq, Index s, float* out,
+              Index ldo) {
+  using Eigen::internal::pload;
+  using Eigen::internal::pmadd;
+  FloatPacket acc[I][J];  // NOLINT: a std::array of SIMD types drops their alignment attributes
+  for (int i = 0; i < I; ++i) {
+    for (int j = 0; j < J; ++j) acc[i][j] = Eigen::internal::pset1<FloatPacket>(0.0f);
+  }
+  Index t = 0;
+  for (; t + kFloatPacket <= s; t += kFloatPacket) {
+    FloatPacket av[I];  // NOLINT
+    for (int i = 0; i < I; ++i) av[i] = pload<FloatPacket>(a + i * lda + t);
+    for (int j = 0; j < J; ++j) {
+      const FloatPacket qv = pload<FloatPacket>(q + j * ldq + t);
+      for (int i = 0; i < I; ++i) acc[i][j] = pmadd(av[i], qv, acc[i][j]);
+    }
+  }
+  for (int i = 0; i < I; ++i) {
+    for (int j = 0; j < J; ++j) {
+      float sum = Eigen::internal::predux(acc[i][j]);
+      for (Index u = t; u < s; ++u) sum += a[i * lda + u] * q[j * ldq + u];
+      out[i + j * ldo] = sum;
+    }
+  }
+}
+
+using DotFn = void (*)(const float*, Index, const float*, Index, Index, float*, Index);
+template <int I, int... J>
+constexpr std::array<DotFn, sizeof...(J)> dot_row(std::integer_sequence<int, J...>) {
+  return {&dot_tile<I, J + 1>...};
+}
+template <int... I>
+constexpr std::array<std::array<DotFn, 4>, sizeof...(I)> dot_table(
+    std::integer_sequence<int, I...>) {
+  return {dot_row<I + 1>(std::make_integer_sequence<int, 4>())...};
+}
+constexpr std::array<std::array<DotFn, 4>, 4> kDot =
+    dot_table(std::make_integer_sequence<int, 4>());
+
+// W_b = A_b^T Q (w x b, column-major, ldw): 4 columns of A_b at a time against all of Q, so
+// A_b is read once and Q stays in L2.
+void block_t_times(const float* a, Index lda, Index s, Index w, const float* q, Index ldq,
+                   Index b, float* wb, Index ldw) {
+  for (Index i0 = 0; i0 < w; i0 += 4) {
+    const Index ni = std::min<Index>(4, w - i0);
+    for (Index j0 = 0; j0 < b; j0 += 4) {
+      const Index nj = std::min<Index>(4, b - j0);
+      kDot[ni - 1][nj - 1](a + i0 * lda, lda, q + j0 * ldq, ldq, s, wb + i0 + j0 * ldw, ldw);
+    }
+  }
+}
+
+// y(t0 .. t0 + 2P, j) += sum_i a(t, i) wb(i, j) for J columns j (P = packet size).
+template <int J>
+void axpy_tile(const float* a, Index lda, Index w, const float* wb, Index ldw, float* y,
+               Index ldy) {
+  using Eigen::internal::pload;
+  using Eigen::internal::pmadd;
+  using Eigen::internal::pset1;
+  // The block's product is summed from zero and then added to Y: summed into Y's running
+  // total, every step would round at the size of that total (measured: 6x the residual).
+  FloatPacket acc0[J];  // NOLINT
+  FloatPacket acc1[J];  // NOLINT
+  for (int j = 0; j < J; ++j) {
+    acc0[j] = pset1<FloatPacket>(0.0f);
+    acc1[j] = pset1<FloatPacket>(0.0f);
+  }
+  for (Index i = 0; i < w; ++i) {
+    const FloatPacket a0 = pload<FloatPacket>(a + i * lda);
+    const FloatPacket a1 = pload<FloatPacket>(a + i * lda + kFloatPacket);
+    for (int j = 0; j < J; ++j) {
+      const FloatPacket c = pset1<FloatPacket>(wb[i + j * ldw]);
+      acc0[j] = pmadd(a0, c, acc0[j]);
+      acc1[j] = pmadd(a1, c, acc1[j]);
+    }
+  }
+  for (int j = 0; j < J; ++j) {
+    float* yj = y + j * ldy;
+    Eigen::internal::pstore(yj, Eigen::internal::padd(pload<FloatPacket>(yj), acc0[j]));
+    Eigen::internal::pstore(yj + kFloatPacket,
+                            Eigen::internal::padd(pload<FloatPacket>(yj + kFloatPacket), acc1[j]));
+  }
+}
+
+using AxpyFn = void (*)(const float*, Index, Index, const float*, Index, float*, Index);
+template <int... J>
+constexpr std::array<AxpyFn, sizeof...(J)> axpy_table(std::integer_sequence<int, J...>) {
+  return {&axpy_tile<J + 1>...};
+}
+constexpr std::array<AxpyFn, 8> kAxpy = axpy_table(std::make_integer_sequence<int, 8>());
+
+// Y += A_b W_b (s x b, column-major, ldy, aligned): rows in chunks that stay in L2 while all
+// columns of Y are updated from them.
+void block_times(const float* a, Index lda, Index s, Index w, const float* wb, Index ldw,
+                 Index b, float* y, Index ldy) {
+  constexpr Index kRows = 2 * kFloatPacket;
+  constexpr Index kChunkRows = 256;
+  for (Index r0 = 0; r0 < s; r0 += kChunkRows) {
+    const Index r1 = std::min(s, r0 + kChunkRows);
+    for (Index j0 = 0; j0 < b; j0 += 8) {
+      const Index nj = std::min<Index>(8, b - j0);
+      Index t = r0;
+      for (; t + kRows <= r1; t += kRows) {
+        kAxpy[nj - 1](a + t, lda, w, wb + j0 * ldw, ldw, y + j0 * ldy + t, ldy);
+      }
+      for (; t < r1; ++t) {
+        for (Index j = j0; j < j0 + nj; ++j) {
+          float sum = 0.0f;
+          for (Index i = 0; i < w; ++i) sum += a[i * lda + t] * wb[i + j * ldw];
+          y[j * ldy + t] += sum;
+        }
+      }
+    }
+  }
+}
+
 // One pass over A for an orthonormal block Q (s x b): for each block of A, W_b = A_b^T Q and
 // Y += A_b W_b while A_b is in cache, so Y = A A^T Q. W = A^T Q goes to columns
-// [w_col, w_col + b) of *w when w is given.
-// With `sums` (one per chunk) the pass also accumulates the frame statistics.
+// [w_col, w_col + b) of *w when w is given. With `sums` (one per chunk) the pass also
+// accumulates the frame statistics.
 template <typename S>
 void power_pass(const CentredBlocks<S>& blocks,
                 tbb::enumerable_thread_specific<PassScratch<S>>& scratch,
@@ -364,28 +543,39 @@ void power_pass(const CentredBlocks<S>& blocks,
                 Index w_col, Eigen::MatrixXd& y,
                 const std::array<ShiftSums, kChunks>* sums = nullptr) {
   const Index s = blocks.small();
+  const Index ld = blocks.ld();
   const Index b = q.cols();
-  const Mat<S> qs = q.cast<S>();
+  Mat<S> qs = Mat<S>::Zero(ld, b);  // aligned columns, like the packed blocks
+  qs.topRows(s) = q.cast<S>();
   tbb::parallel_for(0, kChunks, [&](int c) {
     PassScratch<S>& local = scratch.local();
     local.block.resize(blocks.buffer_size());
-    partial[c].setZero(s, b);
+    partial[c].setZero(ld, b);
     for (Index i = blocks.chunk_begin(c, kChunks); i < blocks.chunk_begin(c + 1, kChunks); ++i) {
       blocks.visit(i, local.block.data(), [&](const auto& a, Index first) {
+        const Index width = a.cols();
+        S* wb = nullptr;
+        Index ldw = width;
         if (w != nullptr) {
-          auto wb = w->block(first, w_col, a.cols(), b);
-          wb.noalias() = a.transpose() * qs;
-          partial[c].noalias() += a * wb;
+          wb = w->data() + w_col * w->rows() + first;
+          ldw = w->rows();
         } else {
-          local.w.resize(a.cols(), b);
-          local.w.noalias() = a.transpose() * qs;
-          partial[c].noalias() += a * local.w;
+          local.w.resize(width, b);
+          wb = local.w.data();
+        }
+        if constexpr (std::is_same_v<S, float>) {
+          block_t_times(a.data(), ld, s, width, qs.data(), ld, b, wb, ldw);
+          block_times(a.data(), ld, s, width, wb, ldw, b, partial[c].data(), ld);
+        } else {
+          Eigen::Map<Mat<S>, 0, Eigen::OuterStride<>> wmap(wb, width, b, Eigen::OuterStride<>(ldw));
+          wmap.noalias() = a.transpose() * qs.topRows(s);
+          partial[c].topRows(s).noalias() += a * wmap;
         }
       }, sums != nullptr ? &(*sums)[c] : nullptr);
     }
   });
-  y = partial[0].template cast<double>();
-  for (int c = 1; c < kChunks; ++c) y += partial[c].template cast<double>();
+  y = partial[0].topRows(s).template cast<double>();
+  for (int c = 1; c < kChunks; ++c) y += partial[c].topRows(s).template cast<double>();
   // G 1 = 0 for A = X_c: what Y has along 1 comes from the shift (the rounding of the float
   // mean, or the first frame in a first pass; Q is orthogonal to 1).
   if (blocks.by_columns()) y.rowwise() -= y.colwise().mean();
@@ -675,14 +865,64 @@ Status check_options(const Eigen::Ref<const Frames>& frames, const PcaOptions& o
 using Packet = Eigen::internal::packet_traits<float>::type;
 constexpr Index kPacket = Eigen::internal::packet_traits<float>::size;
 constexpr int kMaxGroup = 12;      // coefficients per sweep: 2 x 12 broadcasts fit in registers
-constexpr Index kTile = 1024;      // columns of P (K x 4 KB) kept in L1/L2 while frames sweep them
-constexpr Index kFrameBlock = 64;  // frames that share one read of P
+constexpr Index kTile = 512;       // columns of P (12 x 2 KB) copied to L1 for a frame block
+constexpr Index kFrameBlock = 64;  // frames that share one copy of a tile of P
+// Outputs from this size on are written with non-temporal stores (far beyond the caches; below
+// it, measured, ordinary stores into a buffer the caches hold are faster).
+constexpr Index kStreamBytes = Index{64} << 20;
 
-// out_f = start_f + sum_{c < K} coef_f[c] * comp[c] over n columns, for two frames f. start is
-// the mean (first group of coefficients) or the frame's own partial sums (later groups).
+// Keeps a loaded packet in a register. Without it GCC folds the load into both frames' FMAs,
+// loading every value of P twice, and the kernel becomes load-bound (measured: 20 % slower).
+inline void keep_in_register(Packet& p) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  asm("" : "+x"(p));
+#else
+  (void)p;
+#endif
+}
+
+// Copies n floats, with non-temporal stores where dst is aligned: an output far larger than the
+// caches goes to memory without first being read into them (measured: 20 % faster there).
+void stream_copy(float* dst, const float* src, Index n) {
+#if defined(__AVX__)
+#if defined(__AVX512F__)
+  constexpr Index kWidth = 16;
+#else
+  constexpr Index kWidth = 8;
+#endif
+  constexpr uintptr_t kAlign = kWidth * sizeof(float);
+  Index head = static_cast<Index>(((kAlign - (reinterpret_cast<uintptr_t>(dst) % kAlign)) % kAlign) /
+                                  sizeof(float));
+  head = std::min(head, n);
+  Index i = 0;
+  for (; i < head; ++i) dst[i] = src[i];
+  for (; i + kWidth <= n; i += kWidth) {
+#if defined(__AVX512F__)
+    _mm512_stream_ps(dst + i, _mm512_loadu_ps(src + i));
+#else
+    _mm256_stream_ps(dst + i, _mm256_loadu_ps(src + i));
+#endif
+  }
+  for (; i < n; ++i) dst[i] = src[i];
+#else
+  std::memcpy(dst, src, static_cast<size_t>(n) * sizeof(float));
+#endif
+}
+
+// Makes the non-temporal stores of this thread visible before its task ends.
+void stream_fence() {
+#if defined(__AVX__)
+  _mm_sfence();
+#endif
+}
+
+// out_f = start_f + sum_{c < K} coef_f[c] * comp[c] over n columns, for two frames f; comp
+// rows are kTile apart and 64-byte aligned. start is the mean (first group of coefficients) or
+// the frame's own partial sums (later groups).
 template <int K>
-void combine_pair(const float* comp, Index comp_stride, const float* start0, const float* start1,
+void combine_pair(const float* comp, const float* start0, const float* start1,
                   const float* coef0, const float* coef1, float* out0, float* out1, Index n) {
+  using Eigen::internal::pload;
   using Eigen::internal::ploadu;
   using Eigen::internal::pmadd;
   using Eigen::internal::pset1;
@@ -698,7 +938,8 @@ void combine_pair(const float* comp, Index comp_stride, const float* start0, con
     Packet a0 = ploadu<Packet>(start0 + j);
     Packet a1 = ploadu<Packet>(start1 + j);
     for (int c = 0; c < K; ++c) {
-      const Packet p = ploadu<Packet>(comp + c * comp_stride + j);
+      Packet p = pload<Packet>(comp + c * kTile + j);
+      keep_in_register(p);
       a0 = pmadd(p, b0[c], a0);
       a1 = pmadd(p, b1[c], a1);
     }
@@ -709,16 +950,16 @@ void combine_pair(const float* comp, Index comp_stride, const float* start0, con
     float a0 = start0[j];
     float a1 = start1[j];
     for (int c = 0; c < K; ++c) {
-      a0 += coef0[c] * comp[c * comp_stride + j];
-      a1 += coef1[c] * comp[c * comp_stride + j];
+      a0 += coef0[c] * comp[c * kTile + j];
+      a1 += coef1[c] * comp[c * kTile + j];
     }
     out0[j] = a0;
     out1[j] = a1;
   }
 }
 
-using CombineFn = void (*)(const float*, Index, const float*, const float*, const float*,
-                           const float*, float*, float*, Index);
+using CombineFn = void (*)(const float*, const float*, const float*, const float*, const float*,
+                           float*, float*, Index);
 
 template <int... K>
 constexpr std::array<CombineFn, sizeof...(K)> combine_table(std::integer_sequence<int, K...>) {
@@ -727,11 +968,17 @@ constexpr std::array<CombineFn, sizeof...(K)> combine_table(std::integer_sequenc
 constexpr std::array<CombineFn, kMaxGroup> kCombine =
     combine_table(std::make_integer_sequence<int, kMaxGroup>());
 
-// Frames [f0, f1) x columns [c0, c1) of out = mean + B P^T (f1 - f0 <= kFrameBlock).
+// Frames [f0, f1) x columns [c0, c1) of out = mean + B P^T (f1 - f0 <= kFrameBlock). With
+// `stream` (and at most kMaxGroup components) each pair of rows is made in an L1 buffer and
+// copied out with non-temporal stores.
 void reconstruct_block(const ShapeModel& model, const Eigen::Ref<const Eigen::MatrixXd>& coef,
-                       Eigen::Ref<Frames>& out, Index f0, Index f1, Index c0, Index c1) {
+                       Eigen::Ref<Frames>& out, Index f0, Index f1, Index c0, Index c1,
+                       bool stream) {
   const Index k = model.size();
-  const Index stride = model.components.outerStride();
+  stream = stream && k <= kMaxGroup;
+  // A tile of P in aligned memory (rows kTile apart): the frames sweep it from L1.
+  alignas(64) std::array<float, kMaxGroup * kTile> comp;
+  alignas(64) std::array<float, 2 * kTile> pair;
   std::array<float, kFrameBlock * kMaxGroup> b;
   for (Index j0 = c0; j0 < c1; j0 += kTile) {
     const Index n = std::min(kTile, c1 - j0);
@@ -741,22 +988,32 @@ void reconstruct_block(const ShapeModel& model, const Eigen::Ref<const Eigen::Ma
     }
     for (Index g0 = 0; g0 < k; g0 += kMaxGroup) {
       const Index group = std::min<Index>(kMaxGroup, k - g0);
+      for (Index c = 0; c < group; ++c) {
+        std::memcpy(comp.data() + c * kTile, &model.components(g0 + c, j0), n * sizeof(float));
+      }
       for (Index f = f0; f < f1; ++f) {
         for (Index c = 0; c < group; ++c) {
           b[(f - f0) * kMaxGroup + c] = static_cast<float>(coef(f, g0 + c));
         }
       }
       const CombineFn combine = kCombine[group - 1];
-      const float* comp = model.components.data() + g0 * stride + j0;
       for (Index f = f0; f < f1; f += 2) {
         const Index g = std::min(f + 1, f1 - 1);  // an odd last frame is paired with itself
         const float* start0 = g0 == 0 ? mean : &out(f, j0);
         const float* start1 = g0 == 0 ? mean : &out(g, j0);
-        combine(comp, stride, start0, start1, &b[(f - f0) * kMaxGroup],
-                &b[(g - f0) * kMaxGroup], &out(f, j0), &out(g, j0), n);
+        const float* b0 = &b[(f - f0) * kMaxGroup];
+        const float* b1 = &b[(g - f0) * kMaxGroup];
+        if (stream) {
+          combine(comp.data(), start0, start1, b0, b1, pair.data(), pair.data() + kTile, n);
+          stream_copy(&out(f, j0), pair.data(), n);
+          if (g != f) stream_copy(&out(g, j0), pair.data() + kTile, n);
+        } else {
+          combine(comp.data(), start0, start1, b0, b1, &out(f, j0), &out(g, j0), n);
+        }
       }
     }
   }
+  if (stream) stream_fence();
 }
 
 }  // namespace
@@ -817,6 +1074,7 @@ void ShapeModel::reconstruct(const Eigen::Ref<const Eigen::MatrixXd>& coefficien
   // Few frames: split the columns too, so both cores work.
   const Index column_parts = frame_blocks >= 8 ? 1 : 8;
   const Index part = ((d + column_parts - 1) / column_parts + kTile - 1) / kTile * kTile;
+  const bool stream = count * d * Index{sizeof(float)} >= kStreamBytes;
   tbb::parallel_for(
       tbb::blocked_range2d<Index>(0, frame_blocks, 1, 0, (d + part - 1) / part, 1),
       [&](const tbb::blocked_range2d<Index>& r) {
@@ -824,7 +1082,7 @@ void ShapeModel::reconstruct(const Eigen::Ref<const Eigen::MatrixXd>& coefficien
           for (Index cp = r.cols().begin(); cp < r.cols().end(); ++cp) {
             reconstruct_block(*this, coefficients, out, fb * kFrameBlock,
                               std::min(count, (fb + 1) * kFrameBlock), cp * part,
-                              std::min(d, (cp + 1) * part));
+                              std::min(d, (cp + 1) * part), stream);
           }
         }
       });
@@ -852,7 +1110,10 @@ StatusOr<ShapeModel> fit_shape_model(const Eigen::Ref<const Frames>& frames,
   const Index s = std::min(frames.rows(), frames.cols());
   Solver solver = options.solver;
   if (solver == Solver::kAuto) {
-    solver = s <= kExactMaxDimension ? Solver::kExact : Solver::kRandomized;
+    const bool small = s <= kExactMaxDimension ||
+                       (options.components > 0 &&
+                        s <= 8 * (Index{options.components} + options.oversampling));
+    solver = small ? Solver::kExact : Solver::kRandomized;
   }
   fit_info.solver = solver;
   FrameStats stats;

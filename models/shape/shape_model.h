@@ -4,8 +4,8 @@
 // landmarks. Eq. 4 in the paper prints b = P^T (mean - x), which contradicts eq. 1; exvis uses
 // x - mean throughout.
 //
-// Fitting never copies the frames: the data are centred block by block as they are read (a
-// T x 70,110 float corpus of 1.4 GB needs about 30 MB more while it is fitted). Components match
+// Fitting never copies the frames: the data are centred block by block as they are read (5,000
+// x 70,110 float frames, 1.4 GB, need about 50 MB more while they are fitted). Components match
 // exact PCA (scikit-learn's PCA(svd_solver='full')) up to sign; each component is signed so that
 // its entry of largest magnitude is positive (the first such entry on ties).
 #pragma once
@@ -25,10 +25,11 @@ struct PcaOptions {
   int components = 0;
   double variance_fraction = 0.95;
   // kExact: eigendecomposition, in double, of the smaller of the Gram matrix X_c X_c^T (T x T)
-  // and the scatter matrix X_c^T X_c (3n x 3n). kRandomized: randomized subspace iteration
-  // (Halko, Martinsson & Tropp 2011, alg. 4.4) on the implicitly centred data, run until the
-  // kept components converge (see tolerance), with a Rayleigh-Ritz step on every pass.
-  // kAuto: kExact when min(T, 3n) <= kExactMaxDimension, kRandomized otherwise.
+  // and the scatter matrix X_c^T X_c (3n x 3n). kRandomized: randomized block Krylov
+  // subspace iteration (Halko, Martinsson & Tropp 2011; Musco & Musco 2015) on the implicitly
+  // centred data from a seeded Gaussian start, with a Rayleigh-Ritz step after every pass over
+  // the frames, run until the kept components converge (see tolerance).
+  // kAuto: kExact for small problems (see kExactMaxDimension), kRandomized otherwise.
   enum class Solver { kAuto, kExact, kRandomized };
   Solver solver = Solver::kAuto;
   // Arithmetic of the randomized solver's passes over the frames. kFloat doubles the SIMD width
@@ -38,19 +39,23 @@ struct PcaOptions {
   // eigenproblems and the exact solver are always double.
   enum class Precision { kAuto, kFloat, kDouble };
   Precision precision = Precision::kAuto;
-  // Randomized solver: extra basis vectors beyond the kept components (the block grows by
-  // itself when convergence is slow), the cap on passes over the frames, and the stopping rule:
-  // every kept component j has ||C v_j - lambda_j v_j|| <= tolerance * lambda_j (C = covariance),
-  // so its direction is within tolerance * lambda_j / gap_j of the exact one.
-  int oversampling = 10;
+  // Randomized solver: block size = kept components + oversampling (the block grows by itself
+  // when convergence is slow or the variance fraction needs more components), the cap on
+  // passes over the frames, and the stopping rule: every kept component j has
+  // ||C v_j - lambda_j v_j|| <= tolerance * lambda_j (C = covariance), so its direction is
+  // within tolerance * lambda_j / gap_j of the exact one (gap_j = distance to the nearest other
+  // eigenvalue) and its variance within tolerance^2 * lambda_j^2 / gap_j.
+  int oversampling = 8;
   int max_iterations = 100;
   double tolerance = 1e-6;
   uint64_t seed = 0;  // draws the randomized start; same frames + options = bit-identical model
 };
 
-// min(T, 3n) up to which kAuto uses the exact solver (measured: at T = 600 x 70,110 the two
-// solvers take about the same time for 10 components; the exact one is O(T^2 3n)).
-inline constexpr int kExactMaxDimension = 600;
+// kAuto uses the exact solver when min(T, 3n) <= kExactMaxDimension, or (for a component
+// count k) when min(T, 3n) <= 8 (k + oversampling). The exact solver costs O(T 3n min(T, 3n));
+// measured for 10 components on T x 70,110 frames: 0.19 s exact vs 0.15 s randomized at
+// T = 300, 0.65 vs 0.28 s at 600, 3.7 vs 0.58 s at 1,200.
+inline constexpr int kExactMaxDimension = 400;
 // Values (T x 3n) from which kAuto runs the randomized solver in float.
 inline constexpr int64_t kFloatMinValues = int64_t{1} << 22;
 
@@ -59,7 +64,7 @@ struct PcaFitInfo {
   PcaOptions::Solver solver = PcaOptions::Solver::kExact;  // the one used, never kAuto
   bool single_precision = false;  // randomized passes ran in float
   int passes = 0;                 // passes over the frames, the statistics pass included
-  int block_size = 0;             // randomized: final subspace dimension (components + extra)
+  int block_size = 0;             // randomized: dimension of the final Krylov basis
   double max_relative_residual = 0.0;  // randomized: max_j ||C v_j - lambda_j v_j|| / lambda_j
 };
 

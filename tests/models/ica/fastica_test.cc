@@ -8,10 +8,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <numeric>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -183,14 +183,16 @@ TEST(DefaultInitialUnmixing, DrawsWhatNumpyRandomStateDraws) {
   seed0 << 1.764052345967664, 0.4001572083672233, 0.9787379841057392,  //
       2.240893199201458, 1.8675579901499675, -0.977277879876411,       //
       0.9500884175255894, -0.1513572082976979, -0.10321885179355784;
-  EXPECT_TRUE(default_initial_unmixing(3, 0).isApprox(seed0, 1e-15));
+  EXPECT_TRUE(default_initial_unmixing(3, 0) == seed0);
   MatrixXd seed12345(2, 2);
   seed12345 << -0.20470765948471295, 0.47894333805754824,  //
       -0.5194387150567381, -0.55573030434749;
-  EXPECT_TRUE(default_initial_unmixing(2, 12345).isApprox(seed12345, 1e-15));
-  MatrixXd largest_seed(1, 1);
-  largest_seed << 0.6484086742306527;
-  EXPECT_TRUE(default_initial_unmixing(1, 4294967295u).isApprox(largest_seed, 1e-15));
+  EXPECT_TRUE(default_initial_unmixing(2, 12345) == seed12345);
+  EXPECT_EQ(default_initial_unmixing(1, 4294967295u)(0, 0), 0.6484086742306527);
+  // Far into the stream (draw 2500), where a fused x1 * x1 + x2 * x2 would already differ.
+  const MatrixXd large = default_initial_unmixing(50, 123);
+  EXPECT_EQ(large(49, 48), -0.63588160972573526);
+  EXPECT_EQ(large(49, 49), 1.6670257868439342);
   EXPECT_EQ(default_initial_unmixing(2, uint64_t{1} << 32).size(), 0);
   EXPECT_EQ(default_initial_unmixing(0, 0).size(), 0);
 }

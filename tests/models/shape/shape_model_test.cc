@@ -138,7 +138,9 @@ INSTANTIATE_TEST_SUITE_P(BothSolvers, OracleTest,
                                                             : std::string("Randomized");
                          });
 
-// In float the randomized solver still resolves the six signal modes of the oracle.
+// In float the randomized solver still resolves the six signal modes of the oracle (the sixth
+// has 1/456 of the first one's variance: float rounding leaves it a relative residual of
+// about 1e-5, so the tolerance is 1e-4).
 TEST(ShapeModel, RandomizedFloatMatchesOracleSignalModes) {
   const std::optional<Oracle> oracle = load_oracle();
   if (!oracle) GTEST_SKIP() << exvis::testing::missing_data_message();
@@ -146,11 +148,12 @@ TEST(ShapeModel, RandomizedFloatMatchesOracleSignalModes) {
   options.components = 6;
   options.solver = Solver::kRandomized;
   options.precision = Precision::kFloat;
-  options.tolerance = 1e-5;
+  options.tolerance = 1e-4;
   PcaFitInfo info;
   StatusOr<ShapeModel> model = fit_shape_model(oracle->frames, options, &info);
   ASSERT_TRUE(model.ok()) << model.status().message();
   EXPECT_TRUE(info.single_precision);
+  EXPECT_LE(info.max_relative_residual, 1e-4);
   for (int j = 0; j < 6; ++j) {
     EXPECT_GT(abs_cos(model->components.row(j), oracle->components.row(j)), 1.0 - 1e-8);
     EXPECT_NEAR(model->explained_variance(j) / oracle->explained_variance(j), 1.0, 3e-6);
@@ -218,7 +221,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ShapeModel, AutoFloatAgreesWithExact) {
   Eigen::VectorXd variances(16);
   for (int j = 0; j < 16; ++j) variances(j) = 80.0 * std::pow(0.64, j);
-  const KnownPca known = make_known(kExactMaxDimension + 100, 8000, variances, 0.05, 5);
+  const KnownPca known = make_known(kExactMaxDimension + 100, 8600, variances, 0.05, 5);
   PcaOptions options;
   options.components = 8;
   PcaFitInfo auto_info;
@@ -348,6 +351,24 @@ TEST(ShapeModel, ReconstructMatchesMeanPlusCoefficientsTimesComponents) {
   }
 }
 
+// Outputs beyond the caches are written with non-temporal stores: the same values.
+TEST(ShapeModel, ReconstructsLargeOutputsExactly) {
+  std::mt19937_64 rng(12);
+  const Eigen::Index frames = 241;  // odd, and 241 x 70,110 floats = 68 MB
+  const Eigen::Index dims = 70110;
+  ShapeModel model;
+  model.mean = gaussian(dims, 1, rng).cast<float>();
+  model.components = gaussian(10, dims, rng).cast<float>();
+  const Eigen::MatrixXd b = gaussian(frames, 10, rng);
+  Frames got(frames, dims);
+  model.reconstruct(b, got);
+  for (Eigen::Index f : {Eigen::Index{0}, Eigen::Index{1}, Eigen::Index{120}, frames - 1}) {
+    const Eigen::RowVectorXd want =
+        b.row(f) * model.components.cast<double>() + model.mean.cast<double>().transpose();
+    EXPECT_LT((got.row(f).cast<double>() - want).cwiseAbs().maxCoeff(), 1e-4) << "frame " << f;
+  }
+}
+
 TEST(ShapeModel, ComponentsAreSignedByTheirLargestEntry) {
   Eigen::VectorXd variances(4);
   variances << 4.0, 3.0, 2.0, 1.0;
@@ -370,11 +391,15 @@ TEST(ShapeModel, ComponentsAreSignedByTheirLargestEntry) {
 TEST(ShapeModel, FitIsDeterministic) {
   Eigen::VectorXd variances(12);
   for (int j = 0; j < 12; ++j) variances(j) = 10.0 * std::pow(0.7, j);
-  const KnownPca known = make_known(300, 16000, variances, 0.05, 6);
-  for (Solver solver : {Solver::kExact, Solver::kRandomized}) {
+  const KnownPca known = make_known(200, 6000, variances, 0.05, 6);
+  for (auto [solver, precision] : std::vector<std::pair<Solver, Precision>>{
+           {Solver::kExact, Precision::kAuto},
+           {Solver::kRandomized, Precision::kFloat},
+           {Solver::kRandomized, Precision::kDouble}}) {
     PcaOptions options;
     options.components = 6;
     options.solver = solver;
+    options.precision = precision;
     options.seed = 42;
     StatusOr<ShapeModel> first = fit_shape_model(known.frames, options);
     StatusOr<ShapeModel> second = fit_shape_model(known.frames, options);
@@ -389,9 +414,15 @@ TEST(ShapeModel, FitIsDeterministic) {
     EXPECT_EQ(first->mean, second->mean);
     EXPECT_EQ(first->components, (*single)->components);
     EXPECT_EQ(first->explained_variance, (*single)->explained_variance);
-    const Eigen::MatrixXd b1 = first->project(known.frames);
-    const Eigen::MatrixXd b2 = first->project(known.frames);
-    EXPECT_EQ(b1, b2);
+    EXPECT_EQ(first->project(known.frames), (*single)->project(known.frames));
+    // A different seed starts elsewhere but converges to the same components.
+    options.seed = 43;
+    StatusOr<ShapeModel> other = fit_shape_model(known.frames, options);
+    ASSERT_TRUE(other.ok());
+    for (int j = 0; j < 6; ++j) {
+      EXPECT_GT(abs_cos(other->components.row(j), first->components.row(j).cast<double>()),
+                1.0 - 1e-9);
+    }
   }
 }
 

@@ -1,0 +1,141 @@
+// transform.expression: a neutral sequence made expressive by a trained expression bundle.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "base/sequence.h"
+#include "base/status.h"
+#include "formats/rigid_align.h"
+#include "models/bundle/bundle.h"
+#include "models/expression/expression_model.h"
+#include "pipeline/contract.h"
+#include "pipeline/node.h"
+#include "pipeline/registry.h"
+
+namespace exvis::transform {
+namespace {
+
+// The transform that undoes `t`: t maps p to s R p + c, so its inverse maps q to
+// (1/s) R^T q - (1/s) R^T c.
+formats::RigidTransform inverse(const formats::RigidTransform& t) {
+  formats::RigidTransform inv;
+  inv.rotation = t.rotation.transpose();
+  inv.scale = 1.0 / t.scale;
+  inv.translation = -inv.scale * (inv.rotation * t.translation);
+  return inv;
+}
+
+}  // namespace
+
+// Example config:
+//   - id: happy
+//     type: transform.expression
+//     inputs: {sequence: neutral.sequence}
+//     params: {bundle: ../bundles/happy.bundle, mode: default, reconstruction: residual}
+//
+// The bundle (made by `exvis train`) is loaded once, when the graph is validated. Per run:
+//   1. When the bundle carries a rigid-alignment reference (it does for landmark corpora), every
+//      input frame is fitted to it on the bundle's fit points, as the training frames were:
+//      the head pose is removed.
+//   2. Project on the shape model, change the ICs as `mode` says (paper eq. 8 or a variant,
+//      models/expression/expression_model.h), reconstruct (`reconstruction`).
+//   3. Each frame is moved back by the inverse of its fit, so the output keeps the input's head
+//      motion and coordinate frame; only the face's shape changes.
+// The output has the input's frame count, frame rate and topology.
+class ExpressionNode final : public pipeline::Node {
+ public:
+  static constexpr pipeline::Input<Sequence> kSequence{"sequence"};
+  static constexpr pipeline::Output<Sequence> kTransformed{"sequence"};
+  static constexpr pipeline::Param<std::filesystem::path> kBundle{"bundle"};
+  static constexpr pipeline::Param<std::string> kMode{"mode"};
+  static constexpr pipeline::Param<std::string> kReconstruction{"reconstruction"};
+
+  static pipeline::Contract contract() {
+    pipeline::Contract c("transforms a neutral face sequence with an expression bundle");
+    c.input(kSequence, "the neutral sequence; as many values a frame as the bundle's model")
+        .output(kTransformed, "the expressive sequence, in the input's pose and frame rate");
+    c.param(kBundle, "the expression bundle folder (NAME.bundle, from `exvis train`)").required();
+    c.param(kMode,
+            "how the ICs change: paper (eq. 8 as printed), level, offset, level-dyn, or default "
+            "(the bundle's default_mode)")
+        .one_of({"default", "paper", "level", "offset", "level-dyn"})
+        .default_value("default");
+    c.param(kReconstruction,
+            "residual: keep what the shape model does not represent; model: paper eq. 1 only")
+        .one_of({"residual", "model"})
+        .default_value("residual");
+    return c;
+  }
+
+  Status configure(const pipeline::Params& params) override {
+    path_ = params.get(kBundle);
+    StatusOr<bundle::Bundle> loaded = bundle::load_bundle(path_);
+    if (!loaded.ok()) return loaded.status();
+    bundle_ = *std::move(loaded);
+    const std::string mode = params.get(kMode);
+    if (mode == "default") {
+      mode_ = bundle_->default_mode;
+    } else {
+      StatusOr<expression::TransformMode> parsed = expression::parse_transform_mode(mode);
+      if (!parsed.ok()) return parsed.status();
+      mode_ = *parsed;
+    }
+    StatusOr<expression::Reconstruction> reconstruction =
+        expression::parse_reconstruction(params.get(kReconstruction));
+    if (!reconstruction.ok()) return reconstruction.status();
+    reconstruction_ = *reconstruction;
+    return ok_status();
+  }
+
+  Status run(pipeline::Context& ctx) override {
+    if (ctx.has(kTransformed)) return ok_status();  // preset by the caller
+    const Sequence& input = ctx.get(kSequence);
+    if (Status s = bundle::check_compatible(*bundle_, path_, input); !s.ok()) return s;
+    if (input.num_frames() == 0) {
+      return invalid_input("the sequence '" + input.name + "' has no frames");
+    }
+    const bundle::RigidReference& alignment = bundle_->alignment;
+    std::vector<formats::RigidTransform> back;
+    StatusOr<Frames> transformed = Frames();
+    if (alignment.empty()) {
+      transformed = expression::transform_frames(bundle_->model, input.frames, mode_,
+                                                 reconstruction_);
+    } else {
+      formats::RigidAlignOptions options;
+      options.fit_points = alignment.fit_points;
+      options.with_scale = alignment.with_scale;
+      StatusOr<formats::RigidAlignment> aligned =
+          formats::align_to_reference(input.frames, alignment.reference, options);
+      if (!aligned.ok()) {
+        return aligned.status().with_context("'" + input.name +
+                                             "': rigid alignment to the bundle's reference");
+      }
+      back.reserve(aligned->transforms.size());
+      for (const formats::RigidTransform& t : aligned->transforms) back.push_back(inverse(t));
+      transformed = expression::transform_frames(bundle_->model, aligned->frames, mode_,
+                                                 reconstruction_);
+    }
+    if (!transformed.ok()) return transformed.status().with_context("'" + input.name + "'");
+
+    Sequence output;
+    output.frames = back.empty() ? *std::move(transformed)
+                                 : formats::apply_transforms(*transformed, back);
+    output.frame_rate = input.frame_rate;
+    output.topology = input.topology.empty() ? bundle_->topology : input.topology;
+    output.name = input.name + " (" + bundle_->model.expression + ")";
+    ctx.set(kTransformed, std::move(output));
+    return ok_status();
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::optional<bundle::Bundle> bundle_;
+  expression::TransformMode mode_ = expression::TransformMode::kPaper;
+  expression::Reconstruction reconstruction_ = expression::Reconstruction::kResidual;
+};
+
+EXVIS_REGISTER_NODE(ExpressionNode, "transform.expression");
+
+}  // namespace exvis::transform
