@@ -17,6 +17,15 @@ option(EXVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(EXVIS_NATIVE "Tune for the build machine (-march=native)" ON)
 option(EXVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EXVIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(EXVIS_CCACHE "Compile through ccache when it is installed" ON)
+
+# Rebuilds of the several presets (release, ci, asan) share one compiler cache.
+if(EXVIS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(EXVIS_CCACHE_PROGRAM ccache)
+  if(EXVIS_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${EXVIS_CCACHE_PROGRAM}")
+  endif()
+endif()
 
 # The directory with the real recordings and peer oracles (see tests/README.md).
 set(EXVIS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -56,7 +65,7 @@ target_include_directories(exvis_options INTERFACE
 add_subdirectory(base)
 add_subdirectory(models)
 # Folders written in parallel appear as soon as they have a CMakeLists.txt.
-foreach(dir formats pipeline modules)
+foreach(dir formats web pipeline modules)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -83,6 +92,15 @@ install(TARGETS exvis_options exvis_base exvis_pipeline EXPORT exvisTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY base pipeline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/exvis
         FILES_MATCHING PATTERN "*.h" PATTERN "examples" EXCLUDE)
+# The page libraries exvis inlines into its HTML pages (installed by ./setup.sh with npm).
+foreach(lib three/build/three.core.js three/build/three.module.js three/LICENSE
+            chart.js/dist/chart.umd.js chart.js/LICENSE.md)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules/${lib})
+    get_filename_component(lib_dir ${lib} DIRECTORY)
+    install(FILES ${PROJECT_SOURCE_DIR}/web/node_modules/${lib}
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/exvis/web/node_modules/${lib_dir})
+  endif()
+endforeach()
 install(EXPORT exvisTargets NAMESPACE exvis:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/exvis)
 configure_package_config_file(cmake/exvisConfig.cmake.in
   ${PROJECT_BINARY_DIR}/exvisConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/exvis)

@@ -14,6 +14,7 @@
 #include "models/dtw/dtw.h"
 #include "models/expression/evaluation.h"
 #include "models/synthetic/corpus.h"
+#include "web/viewer.h"
 
 namespace exvis::cli {
 namespace {
@@ -109,7 +110,19 @@ int run_demo(const DemoFlags& flags) {
     if (Status s = formats::write_glb_baked(file, *frames, fps, topology, glb); !s.ok()) return fail(s);
     std::cout << "  " << file.string() << "\n";
   }
-  std::cout << "done in " << seconds() << " s. Open the .glb files in any glTF viewer.\n";
+  web::ViewerInput view;
+  view.title = id + " \"" + held_neutral.text + "\": neutral, transformed to " + flags.expression +
+               ", real " + flags.expression + " (aligned)";
+  view.frame_rate = fps;
+  view.topology = &topology;
+  view.tracks = {{"neutral", &held_neutral.sequence.frames, "neutral"},
+                 {flags.expression + " (exvis, mode level)", &*transformed, "transformed"},
+                 {"real " + flags.expression + " (DTW-aligned)", &aligned, "expressive"}};
+  view.model = &*model;
+  const fs::path page = fs::path(flags.out) / (id + "_" + flags.expression + ".html");
+  if (Status s = web::write_viewer_page(page, view); !s.ok()) return fail(s);
+  std::cout << "  " << page.string() << "   <- open this page in a browser\n";
+  std::cout << "done in " << seconds() << " s. The .glb files open in any glTF viewer.\n";
   return 0;
 }
 

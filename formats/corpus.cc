@@ -82,7 +82,7 @@ StatusOr<Sequence> read_take(const fs::path& path, const std::string& format, do
 StatusOr<Corpus> load_corpus(const fs::path& manifest, const CorpusLoadOptions& options) {
   StatusOr<yaml::MapReader> doc = yaml::MapReader::load_file(manifest);
   if (!doc.ok()) return doc.status();
-  if (Status s = doc->check_keys({"format", "frame_rate", "align", "pairs"}); !s.ok()) return s;
+  if (Status s = doc->check_keys({"format", "frame_rate", "align", "topology", "pairs"}); !s.ok()) return s;
   const fs::path base = manifest.parent_path();
   const std::string format = doc->optional_string("format").value_or("");
   double frame_rate = 0.0;
@@ -172,6 +172,18 @@ StatusOr<Corpus> load_corpus(const fs::path& manifest, const CorpusLoadOptions& 
   }
 
   const int total = static_cast<int>(2 * pending.size());
+  // Triangles for takes that carry none (npy): the faces of an OBJ mesh named by `topology`.
+  std::optional<Topology> topology;
+  if (doc->has("topology")) {
+    StatusOr<std::string> rel = doc->string("topology");
+    if (!rel.ok()) return rel.status();
+    StatusOr<Sequence> mesh = read_obj(base / *rel);
+    if (!mesh.ok()) return mesh.status().with_context(doc->where("topology"));
+    if (mesh->topology.empty()) {
+      return invalid_input(doc->where("topology") + ": '" + *rel + "' has no faces");
+    }
+    topology = std::move(mesh->topology);
+  }
   int done = 0;
   Eigen::Index values = -1;
   for (Pending& item : pending) {
@@ -186,7 +198,7 @@ StatusOr<Corpus> load_corpus(const fs::path& manifest, const CorpusLoadOptions& 
       }
       if (values < 0) {
         values = seq->frames.cols();
-        corpus.topology = seq->topology;
+        corpus.topology = topology && seq->topology.empty() ? *topology : seq->topology;
       } else if (seq->frames.cols() != values) {
         return invalid_input(item.entry->where(key) + ": '" + take->path + "' has " +
                              std::to_string(seq->frames.cols() / 3) + " points per frame, the first take has " +
@@ -195,6 +207,14 @@ StatusOr<Corpus> load_corpus(const fs::path& manifest, const CorpusLoadOptions& 
       StatusOr<std::string> sha = checksum(take->resolved);
       if (!sha.ok()) return sha.status().with_context(item.entry->where(key));
       take->sha256 = *sha;
+      if (topology && seq->topology.empty()) {
+        if (topology->triangles.maxCoeff() >= seq->frames.cols() / 3) {
+          return invalid_input(item.entry->where(key) + ": '" + take->path + "' has " +
+                               std::to_string(seq->frames.cols() / 3) + " points, the topology "
+                               "mesh indexes point " + std::to_string(topology->triangles.maxCoeff()));
+        }
+        seq->topology = *topology;
+      }
       take->sequence = std::move(*seq);
       if (options.progress) options.progress(++done, total, take->path);
     }

@@ -5,6 +5,7 @@
 //   format: openface_csv        # openface_csv | obj | npy; default: by extension (.csv, .npy,
 //                               # a folder or glob of .obj files)
 //   frame_rate: 30              # frames per second for formats without timing (obj, npy)
+//   topology: face.obj          # optional: triangles for takes without (npy), from an OBJ mesh
 //   align:                      # rigid alignment (Procrustes) of every take to one reference
 //     fit_points: stable        # stable (68-landmark nose + eye corners) | all | [27, 28, ...]
 //     with_scale: false

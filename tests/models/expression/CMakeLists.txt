@@ -1,1 +1,1 @@
-exvis_add_tests(LIBS exvis_expression exvis_formats)
+exvis_add_tests(LIBS exvis_expression exvis_formats exvis_synthetic)
