@@ -28,3 +28,10 @@ nodes:
     type: sink.gltf
     inputs: {sequence: neutral.sequence}
     params: {path: ../build/out/dub_neutral.glb}
+  - id: page
+    type: sink.viewer
+    inputs: {sequence: happy.sequence, neutral: neutral.sequence}
+    params:
+      path: ../build/out/dub_happy.html   # neutral and happy side by side, with figs. 1 and 2
+      bundle: ../build/bundles/happy.bundle
+      axes: camera                        # OpenFace: y down, z away from the camera

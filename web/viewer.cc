@@ -167,14 +167,15 @@ json figure_data(const ViewerInput& in) {
   json trajectories = json::array();
   for (const ViewerTrack& t : in.tracks) {
     if (t.role.empty()) continue;
-    if (t.frames->cols() != m.shape.dims()) {
+    const Frames& frames = t.model_frames != nullptr ? *t.model_frames : *t.frames;
+    if (frames.cols() != m.shape.dims()) {
       fig["note"] = "IC trajectories need frames in the model's space (" +
                     std::to_string(m.shape.dims()) + " values a frame; the tracks have " +
-                    std::to_string(t.frames->cols()) + ")";
+                    std::to_string(frames.cols()) + ")";
       trajectories = json::array();
       break;
     }
-    const Eigen::MatrixXd s = m.sources(m.shape.project(*t.frames));
+    const Eigen::MatrixXd s = m.sources(m.shape.project(frames));
     json columns = json::array();
     for (Eigen::Index j = 0; j < s.cols(); ++j) {
       columns.push_back(std::vector<double>(s.col(j).data(), s.col(j).data() + s.rows()));
@@ -327,9 +328,22 @@ window.exvisThree.then((THREE) => {
       geometry.setIndex(new THREE.BufferAttribute(triangles, 1));
       object = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial(
           { color: 0xe0b49a, roughness: 0.7, metalness: 0.0, side: THREE.DoubleSide }));
+    } else if (D.mesh.points === 68) {
+      // The 68 iBUG landmarks: drawn as points joined along the face's contours.
+      const runs = [[0, 16, false], [17, 21, false], [22, 26, false], [27, 30, false],
+                    [31, 35, false], [36, 41, true], [42, 47, true], [48, 59, true], [60, 67, true]];
+      const pairs = [];
+      for (const [a, b, closed] of runs) {
+        for (let i = a; i < b; ++i) pairs.push(i, i + 1);
+        if (closed) pairs.push(b, a);
+      }
+      geometry.setIndex(pairs);
+      object = new THREE.Group();
+      object.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0x6a7fa8 })));
+      object.add(new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x2a4d8f, size: size / 45 })));
     } else {
       object = new THREE.Points(geometry, new THREE.PointsMaterial(
-          { color: 0x2a4d8f, size: size / 60 }));
+          { color: 0x2a4d8f, size: size / 45 }));
     }
     object.position.sub(centre);
     const pivot = new THREE.Group();

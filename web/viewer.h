@@ -27,6 +27,9 @@ struct ViewerTrack {
   const Frames* frames = nullptr;    // T x 3n; all tracks are played on one time line
   // The track's role in figs. 1 and 2: "neutral", "expressive" or "transformed"; empty = none.
   std::string role;
+  // The same frames in the model's space (e.g. rigidly aligned to a bundle's reference) for the
+  // IC trajectories of fig. 2; nullptr: `frames` are used.
+  const Frames* model_frames = nullptr;
 };
 
 struct ViewerInput {

@@ -1,1 +1,1 @@
-exvis_add_tests(LIBS exvis_modules exvis_formats exvis_shape TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+exvis_add_tests(LIBS exvis_modules exvis_formats exvis_shape exvis_bundle exvis_synthetic TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

@@ -1,0 +1,142 @@
+// sink.viewer: writes the exvis viewer page (web/viewer.h) for a pipeline's result, atomically.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/sequence.h"
+#include "base/status.h"
+#include "formats/rigid_align.h"
+#include "models/bundle/bundle.h"
+#include "modules/sink/output_path.h"
+#include "pipeline/contract.h"
+#include "pipeline/node.h"
+#include "pipeline/registry.h"
+#include "web/viewer.h"
+
+namespace exvis::sink {
+
+// Example config:
+//   - id: page
+//     type: sink.viewer
+//     inputs: {sequence: happy.sequence, neutral: neutral.sequence}
+//     params: {path: out/happy.html, bundle: ../bundles/happy.bundle, axes: camera}
+//
+// The page plays the sequence beside the optional neutral and expressive takes, in sync (play /
+// pause, frame slider, speed). With `bundle` it also shows the bundle's energy and amplitude
+// bars (paper fig. 1) and the IC trajectories of every take shown (fig. 2), measured in the
+// bundle's space: takes are fitted to the bundle's reference pose first, as
+// transform.expression does. `axes: camera` turns OpenFace-style coordinates (y down, z away
+// from the camera) to y up for display.
+class ViewerSinkNode final : public pipeline::Node {
+ public:
+  static constexpr pipeline::Input<Sequence> kSequence{"sequence"};
+  static constexpr pipeline::OptionalInput<Sequence> kNeutral{"neutral"};
+  static constexpr pipeline::OptionalInput<Sequence> kExpressive{"expressive"};
+  static constexpr pipeline::Output<std::filesystem::path> kFile{"file"};
+  static constexpr pipeline::Param<std::filesystem::path> kPath{"path"};
+  static constexpr pipeline::Param<std::filesystem::path> kBundle{"bundle"};
+  static constexpr pipeline::Param<std::string> kTitle{"title"};
+  static constexpr pipeline::Param<std::string> kAxes{"axes"};
+
+  static pipeline::Contract contract() {
+    pipeline::Contract c("writes a self-contained HTML page that plays the takes side by side");
+    c.input(kSequence, "the result to show (e.g. the transformed take)")
+        .input(kNeutral, "the neutral take, shown first")
+        .input(kExpressive, "a real expressive take, shown last")
+        .output(kFile, "the .html file written");
+    c.param(kPath, "the .html file to write (its folder is created)").required();
+    c.param(kBundle, "an expression bundle: adds the paper's figs. 1 and 2 for it");
+    c.param(kTitle, "the page title (default: the sequence's name)");
+    c.param(kAxes, "y-up: as given; camera: y down, z away (OpenFace), turned for display")
+        .one_of({"y-up", "camera"})
+        .default_value("y-up");
+    return c;
+  }
+
+  Status configure(const pipeline::Params& params) override {
+    path_ = params.get(kPath);
+    camera_ = params.get(kAxes) == "camera";
+    if (params.has(kTitle.name)) title_ = params.get(kTitle);
+    if (params.has(kBundle.name)) {
+      bundle_path_ = params.get(kBundle);
+      StatusOr<bundle::Bundle> loaded = bundle::load_bundle(bundle_path_);
+      if (!loaded.ok()) return loaded.status();
+      bundle_ = *std::move(loaded);
+    }
+    return ok_status();
+  }
+
+  Status run(pipeline::Context& ctx) override {
+    if (ctx.has(kFile)) return ok_status();  // written before (e.g. by a resumed batch)
+    const Sequence& sequence = ctx.get(kSequence);
+    const Sequence* neutral = ctx.get(kNeutral);
+    const Sequence* expressive = ctx.get(kExpressive);
+    std::vector<std::pair<const Sequence*, std::string>> shown;
+    if (neutral != nullptr) shown.emplace_back(neutral, "neutral");
+    shown.emplace_back(&sequence, neutral != nullptr ? "transformed" : "");
+    if (expressive != nullptr) shown.emplace_back(expressive, "expressive");
+    // A view's label: what the take is, then where it came from.
+    auto label = [&](const Sequence& s, const std::string& role) {
+      std::string what = role == "transformed" && bundle_ ? bundle_->model.expression + " (exvis)"
+                         : role == "expressive"           ? "real expressive"
+                                                          : role;
+      const std::string from = std::filesystem::path(s.name).filename().string();
+      if (what.empty()) return from;
+      return from.empty() ? what : what + ": " + from;
+    };
+
+    // Frames in the bundle's space for fig. 2.
+    std::vector<Frames> model_frames(shown.size());
+    if (bundle_) {
+      for (size_t i = 0; i < shown.size(); ++i) {
+        if (Status s = bundle::check_compatible(*bundle_, bundle_path_, *shown[i].first); !s.ok()) {
+          return s;
+        }
+        const bundle::RigidReference& ref = bundle_->alignment;
+        if (ref.empty()) continue;
+        formats::RigidAlignOptions options;
+        options.fit_points = ref.fit_points;
+        options.with_scale = ref.with_scale;
+        StatusOr<formats::RigidAlignment> aligned =
+            formats::align_to_reference(shown[i].first->frames, ref.reference, options);
+        if (!aligned.ok()) {
+          return aligned.status().with_context("'" + shown[i].first->name +
+                                               "': rigid alignment to the bundle's reference");
+        }
+        model_frames[i] = std::move(aligned->frames);
+      }
+    }
+
+    web::ViewerInput in;
+    in.title = title_.empty() ? sequence.name : title_;
+    in.frame_rate = sequence.frame_rate;
+    in.camera_coordinates = camera_;
+    for (size_t i = 0; i < shown.size(); ++i) {
+      const Sequence& s = *shown[i].first;
+      if (in.topology == nullptr && !s.topology.empty()) in.topology = &s.topology;
+      in.tracks.push_back({label(s, shown[i].second), &s.frames,
+                           bundle_ ? shown[i].second : std::string(),
+                           model_frames[i].size() > 0 ? &model_frames[i] : nullptr});
+    }
+    if (in.topology == nullptr && bundle_ && !bundle_->topology.empty()) {
+      in.topology = &bundle_->topology;
+    }
+    if (bundle_) in.model = &bundle_->model;
+    if (Status s = prepare_output(path_); !s.ok()) return s;
+    if (Status s = web::write_viewer_page(path_, in); !s.ok()) return s;
+    ctx.set(kFile, path_);
+    return ok_status();
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path bundle_path_;
+  std::optional<bundle::Bundle> bundle_;
+  std::string title_;
+  bool camera_ = false;
+};
+
+EXVIS_REGISTER_NODE(ViewerSinkNode, "sink.viewer");
+
+}  // namespace exvis::sink
