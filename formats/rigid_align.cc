@@ -312,4 +312,12 @@ StatusOr<RigidAlignment> align_to_mean(const Eigen::Ref<const Frames>& frames,
                        " of the shape size, tolerance " + format_number(options.tolerance) + ")");
 }
 
+RigidTransform inverse_of(const RigidTransform& t) {
+  RigidTransform inv;
+  inv.rotation = t.rotation.transpose();
+  inv.scale = 1.0 / t.scale;
+  inv.translation = -inv.scale * (inv.rotation * t.translation);
+  return inv;
+}
+
 }  // namespace exvis::formats

@@ -71,6 +71,9 @@ StatusOr<RigidAlignment> align_to_reference(const Eigen::Ref<const Frames>& fram
 StatusOr<RigidAlignment> align_to_mean(const Eigen::Ref<const Frames>& frames,
                                        const RigidAlignOptions& options = {});
 
+// The transform that undoes `t`: t maps p to s R p + c, its inverse q to (1/s) R^T (q - c).
+RigidTransform inverse_of(const RigidTransform& t);
+
 // Applies one transform per frame to every point: T x 3n in, T x 3n out.
 Frames apply_transforms(const Eigen::Ref<const Frames>& frames,
                         const std::vector<RigidTransform>& transforms);

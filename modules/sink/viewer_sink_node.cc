@@ -6,7 +6,7 @@
 
 #include "base/sequence.h"
 #include "base/status.h"
-#include "formats/rigid_align.h"
+#include "models/bundle/apply.h"
 #include "models/bundle/bundle.h"
 #include "modules/sink/output_path.h"
 #include "pipeline/contract.h"
@@ -93,18 +93,10 @@ class ViewerSinkNode final : public pipeline::Node {
         if (Status s = bundle::check_compatible(*bundle_, bundle_path_, *shown[i].first); !s.ok()) {
           return s;
         }
-        const bundle::RigidReference& ref = bundle_->alignment;
-        if (ref.empty()) continue;
-        formats::RigidAlignOptions options;
-        options.fit_points = ref.fit_points;
-        options.with_scale = ref.with_scale;
-        StatusOr<formats::RigidAlignment> aligned =
-            formats::align_to_reference(shown[i].first->frames, ref.reference, options);
-        if (!aligned.ok()) {
-          return aligned.status().with_context("'" + shown[i].first->name +
-                                               "': rigid alignment to the bundle's reference");
-        }
-        model_frames[i] = std::move(aligned->frames);
+        if (bundle_->alignment.empty()) continue;
+        StatusOr<Frames> aligned = bundle::frames_in_bundle_pose(*bundle_, *shown[i].first);
+        if (!aligned.ok()) return aligned.status();
+        model_frames[i] = *std::move(aligned);
       }
     }
 

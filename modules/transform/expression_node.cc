@@ -7,7 +7,7 @@
 
 #include "base/sequence.h"
 #include "base/status.h"
-#include "formats/rigid_align.h"
+#include "models/bundle/apply.h"
 #include "models/bundle/bundle.h"
 #include "models/expression/expression_model.h"
 #include "pipeline/contract.h"
@@ -15,20 +15,6 @@
 #include "pipeline/registry.h"
 
 namespace exvis::transform {
-namespace {
-
-// The transform that undoes `t`: t maps p to s R p + c, so its inverse maps q to
-// (1/s) R^T q - (1/s) R^T c.
-formats::RigidTransform inverse(const formats::RigidTransform& t) {
-  formats::RigidTransform inv;
-  inv.rotation = t.rotation.transpose();
-  inv.scale = 1.0 / t.scale;
-  inv.translation = -inv.scale * (inv.rotation * t.translation);
-  return inv;
-}
-
-}  // namespace
-
 // Example config:
 //   - id: happy
 //     type: transform.expression
@@ -92,40 +78,12 @@ class ExpressionNode final : public pipeline::Node {
   Status run(pipeline::Context& ctx) override {
     if (ctx.has(kTransformed)) return ok_status();  // preset by the caller
     const Sequence& input = ctx.get(kSequence);
-    if (Status s = bundle::check_compatible(*bundle_, path_, input); !s.ok()) return s;
-    if (input.num_frames() == 0) {
-      return invalid_input("the sequence '" + input.name + "' has no frames");
-    }
-    const bundle::RigidReference& alignment = bundle_->alignment;
-    std::vector<formats::RigidTransform> back;
-    StatusOr<Frames> transformed = Frames();
-    if (alignment.empty()) {
-      transformed = expression::transform_frames(bundle_->model, input.frames, mode_,
-                                                 reconstruction_);
-    } else {
-      formats::RigidAlignOptions options;
-      options.fit_points = alignment.fit_points;
-      options.with_scale = alignment.with_scale;
-      StatusOr<formats::RigidAlignment> aligned =
-          formats::align_to_reference(input.frames, alignment.reference, options);
-      if (!aligned.ok()) {
-        return aligned.status().with_context("'" + input.name +
-                                             "': rigid alignment to the bundle's reference");
-      }
-      back.reserve(aligned->transforms.size());
-      for (const formats::RigidTransform& t : aligned->transforms) back.push_back(inverse(t));
-      transformed = expression::transform_frames(bundle_->model, aligned->frames, mode_,
-                                                 reconstruction_);
-    }
-    if (!transformed.ok()) return transformed.status().with_context("'" + input.name + "'");
-
-    Sequence output;
-    output.frames = back.empty() ? *std::move(transformed)
-                                 : formats::apply_transforms(*transformed, back);
-    output.frame_rate = input.frame_rate;
-    output.topology = input.topology.empty() ? bundle_->topology : input.topology;
-    output.name = input.name + " (" + bundle_->model.expression + ")";
-    ctx.set(kTransformed, std::move(output));
+    bundle::ApplyOptions options;
+    options.mode = mode_;
+    options.reconstruction = reconstruction_;
+    StatusOr<Sequence> output = bundle::apply_bundle(*bundle_, path_, input, options);
+    if (!output.ok()) return output.status();
+    ctx.set(kTransformed, *std::move(output));
     return ok_status();
   }
 

@@ -1,1 +1,1 @@
-exvis_add_tests(LIBS exvis_bundle)
+exvis_add_tests(LIBS exvis_bundle exvis_formats exvis_synthetic)
