@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   exvis::cli::add_train_command(app, exit_code);
   exvis::cli::add_eval_command(app, exit_code);
   exvis::cli::add_inspect_command(app, exit_code);
+  exvis::cli::add_report_command(app, exit_code);
+  exvis::cli::add_abtest_command(app, exit_code);
   exvis::cli::add_run_command(app, exit_code);
   exvis::cli::add_validate_command(app, exit_code);
   exvis::cli::add_nodes_command(app, exit_code);

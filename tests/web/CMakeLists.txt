@@ -5,4 +5,10 @@ if(NOT EXVIS_SANITIZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.sh $<TARGET_FILE:exvis>
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/screenshots)
   set_tests_properties(web.demo_viewer_in_chromium PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  foreach(page report abtest)
+    add_test(NAME web.${page}_page_in_chromium
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${page}_page_test.sh $<TARGET_FILE:exvis>
+                     ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/screenshots)
+    set_tests_properties(web.${page}_page_in_chromium PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endforeach()
 endif()

@@ -5,17 +5,7 @@
 #   viewer_page_test.sh EXVIS SOURCE_DIR SCREENSHOT_DIR
 set -euo pipefail
 exvis=$1 source_dir=$2 shots=$3
-if [[ ! -x /usr/bin/chromium || ! -d $source_dir/web/node_modules/playwright-core ]]; then
-  if [[ -n ${CI:-} ]]; then
-    echo "chromium or playwright-core missing; ./setup.sh test installs them" >&2
-    exit 1
-  fi
-  echo "SKIP: chromium or web/node_modules missing (./setup.sh test installs them)"
-  exit 77
-fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-mkdir -p "$shots"
+source "$(dirname "$0")/browser_test_env.sh" "$source_dir" "$shots"
 "$exvis" demo --out "$work/out" --sentences 4 --vertices 1500 > "$work/demo.log"
 page=$(ls "$work"/out/*.html)
 [[ $(grep -c "open this page in a browser" "$work/demo.log") == 1 ]]

@@ -1,0 +1,1 @@
+exvis_add_tests(LIBS exvis_report exvis_synthetic exvis_formats)
