@@ -16,6 +16,7 @@ packages=(
   libeigen3-dev libboost-graph-dev libyaml-cpp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libcli11-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy
+  slurm-wlm munge
 )
 # Only for the tests: the browser the page tests drive.
 test_packages=(chromium)

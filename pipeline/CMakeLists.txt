@@ -33,3 +33,6 @@ endfunction()
 # A plugin as users would write one: a shared library with one node (see plugin.h).
 add_library(exvis_example_plugin MODULE examples/example_plugin.cc)
 target_link_libraries(exvis_example_plugin PRIVATE exvis_pipeline)
+
+# Batch dubbing: manifests, shards, completion records and the parallel runner.
+add_subdirectory(batch)
