@@ -18,6 +18,7 @@
 
 #include "base/file_util.h"
 #include "formats/obj.h"
+#include "tests/support/gltf_check.h"
 #include "tests/support/test_data.h"
 
 namespace exvis::formats {
@@ -270,68 +271,9 @@ TEST(Glb, RefusesMismatchedShapes) {
 
 // --- Khronos validator ---------------------------------------------------------------------
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// The validate.js script of the project-local install, or the one EXVIS_GLTF_VALIDATOR names.
-std::optional<std::filesystem::path> validator_script(std::string& why_not) {
-  std::filesystem::path script;
-  if (const char* env = std::getenv("EXVIS_GLTF_VALIDATOR"); env != nullptr && *env != '\0') {
-    script = env;
-    if (std::filesystem::is_directory(script)) script /= "validate.js";
-  } else {
-    script = std::filesystem::path(EXVIS_SOURCE_DIR) / "formats" / "tools" / "gltf_validator" /
-             "validate.js";
-  }
-  const std::filesystem::path package =
-      script.parent_path() / "node_modules" / "gltf-validator" / "package.json";
-  const std::string install = "install it with `npm install --prefix " +
-                              script.parent_path().string() +
-                              "` (needs node and npm; Debian: apt-get install nodejs npm), or set "
-                              "EXVIS_GLTF_VALIDATOR to the path of its validate.js";
-  if (!std::filesystem::exists(script)) {
-    why_not = "the glTF validator script '" + script.string() + "' does not exist; " + install;
-    return std::nullopt;
-  }
-  if (!std::filesystem::exists(package)) {
-    why_not = "the Khronos glTF validator (npm package gltf-validator) is not installed beside '" +
-              script.string() + "'; " + install;
-    return std::nullopt;
-  }
-  if (std::system("node --version > /dev/null 2>&1") != 0) {
-    why_not = "node is not on PATH, so the Khronos glTF validator cannot run; " + install;
-    return std::nullopt;
-  }
-  return script;
-}
-
-// Runs the validator on `files`; returns the parsed reports (a JSON array).
-nlohmann::json validate(const std::filesystem::path& script,
-                        const std::vector<std::filesystem::path>& files,
-                        const std::filesystem::path& scratch) {
-  std::string command = "node " + shell_quote(script.string());
-  for (const auto& f : files) command += " " + shell_quote(f.string());
-  const std::filesystem::path out = scratch / "report.json";
-  const std::filesystem::path err = scratch / "stderr.txt";
-  command += " > " + shell_quote(out.string()) + " 2> " + shell_quote(err.string());
-  const int status = std::system(command.c_str());
-  StatusOr<std::string> report = read_file(out);
-  StatusOr<std::string> errors = read_file(err);
-  EXPECT_TRUE(report.ok());
-  EXPECT_NE(WEXITSTATUS(status), 2)
-      << "the validator did not run: " << (errors.ok() ? *errors : "");
-  nlohmann::json json = nlohmann::json::parse(report.ok() ? *report : "[]", nullptr, false);
-  EXPECT_FALSE(json.is_discarded())
-      << "validator output is not JSON: " << (report.ok() ? *report : "");
-  return json;
-}
-
 TEST(GlbValidator, EveryModePassesTheKhronosValidator) {
   std::string why_not;
-  const std::optional<std::filesystem::path> script = validator_script(why_not);
+  const std::optional<std::filesystem::path> script = testing::validator_script(why_not);
   ASSERT_TRUE(script.has_value()) << why_not;
 
   testing::TempDir dir;
@@ -385,7 +327,7 @@ TEST(GlbValidator, EveryModePassesTheKhronosValidator) {
                                 components, coefficients, 30.0, face->topology, {}, cm));
   }
 
-  const nlohmann::json reports = validate(*script, files, dir.path());
+  const nlohmann::json reports = testing::validate_gltf(*script, files, dir.path());
   ASSERT_TRUE(reports.is_array());
   ASSERT_EQ(reports.size(), files.size());
   for (const nlohmann::json& report : reports) {

@@ -9,7 +9,7 @@
 
 #include "base/file_util.h"
 #include "pipeline/describe.h"
-#include "tests/modules/support/gltf_check.h"
+#include "tests/support/gltf_check.h"
 #include "tests/modules/support/graphs.h"
 #include "tests/support/test_data.h"
 

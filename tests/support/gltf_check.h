@@ -1,4 +1,4 @@
-// glTF checks for node tests: the Khronos validator, run as tests/formats/gltf_test.cc runs it,
+// glTF checks for tests: the Khronos validator (formats/tools/gltf_validator) run on files,
 // and the frames a viewer would show, read back from a .glb with tinygltf.
 #pragma once
 
