@@ -15,6 +15,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates ccache
   libeigen3-dev libboost-graph-dev libyaml-cpp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libcli11-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libespeak-ng-dev espeak-ng-data
   python3-numpy
   slurm-wlm munge
 )

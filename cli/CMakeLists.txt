@@ -6,3 +6,4 @@ target_link_libraries(exvis PRIVATE exvis_modules exvis_pipeline exvis_bundle ex
 target_link_libraries(exvis PRIVATE exvis_batch)
 target_link_libraries(exvis PRIVATE exvis_report)
 set_target_properties(exvis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(exvis PRIVATE exvis_viseme)

@@ -12,6 +12,7 @@ void add_train_command(CLI::App& app, int& exit_code);
 void add_eval_command(CLI::App& app, int& exit_code);
 void add_inspect_command(CLI::App& app, int& exit_code);
 void add_demo_command(CLI::App& app, int& exit_code);
+void add_say_command(CLI::App& app, int& exit_code);
 void add_batch_command(CLI::App& app, int& exit_code);
 void add_report_command(CLI::App& app, int& exit_code);  // cli/report_command.cc
 void add_abtest_command(CLI::App& app, int& exit_code);  // cli/abtest_command.cc

@@ -15,12 +15,14 @@ int main(int argc, char** argv) {
       "  exvis train corpus.yaml -e happy -o happy.bundle\n"
       "  exvis eval corpus.yaml                       leave-one-out table and JSON report\n"
       "  exvis inspect happy.bundle\n"
+      "  exvis say \"Kids are talking by the door\" -e happy -o kids.glb   text to a happy face\n"
       "  exvis run configs/dub_happy.yaml             a pipeline of nodes (also: validate, nodes)\n"
       "  exvis batch lines.csv -c configs/batch_dub.yaml   a pipeline over a manifest, in parallel\n"};
   app.set_version_flag("--version", "exvis " EXVIS_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
   exvis::cli::add_demo_command(app, exit_code);
+  exvis::cli::add_say_command(app, exit_code);
   exvis::cli::add_batch_command(app, exit_code);
   exvis::cli::add_corpus_command(app, exit_code);
   exvis::cli::add_train_command(app, exit_code);

@@ -104,23 +104,22 @@ StatusOr<json> track_data(const ViewerInput& in) {
   }
   json data;
   data["points"] = dims / 3;
-  if (total < 2) {  // one frame: no basis, just the frame
+  const bool still = (stacked.rowwise() - stacked.row(0)).cwiseAbs().maxCoeff() == 0.0f;
+  if (still) {  // one frame, or one face that does not move: no basis, just the face
     data["mean"] = float32_base64(stacked.row(0));
     data["components"] = 0;
     data["basis"] = "";
     data["max_error"] = 0.0;
   } else {
+    // Every component with variance up to 99.999 % of it (never one without: synthesized or
+    // still takes span few dimensions), then at most kMaxComponents.
     shape::PcaOptions pca;
-    pca.components = static_cast<int>(std::min<Eigen::Index>({kMaxComponents, total - 1, dims}));
+    pca.components = 0;
+    pca.variance_fraction = 1.0 - 1e-5;
     StatusOr<shape::ShapeModel> fitted = shape::fit_shape_model(stacked, pca);
     if (!fitted.ok()) return fitted.status().with_context("viewer");
     shape::ShapeModel model = *std::move(fitted);
-    int k = 0;
-    double kept = 0.0;
-    while (k < model.size() && kept < (1.0 - 1e-5) * model.total_variance) {
-      kept += model.explained_variance[k++];
-    }
-    k = std::max(k, 1);
+    const int k = std::max(1, std::min(model.size(), kMaxComponents));
     model.components.conservativeResize(k, Eigen::NoChange);
     model.explained_variance.conservativeResize(k);
     const Eigen::MatrixXd b = model.project(stacked);
@@ -138,9 +137,9 @@ StatusOr<json> track_data(const ViewerInput& in) {
       row += t.frames->rows();
     }
   }
-  if (total < 2) {
+  if (still) {
     for (const ViewerTrack& t : in.tracks) {
-      data["tracks"].push_back({{"label", t.label}, {"frames", 1}, {"coefficients", ""}});
+      data["tracks"].push_back({{"label", t.label}, {"frames", t.frames->rows()}, {"coefficients", ""}});
     }
   }
   if (in.topology != nullptr && !in.topology->empty()) {

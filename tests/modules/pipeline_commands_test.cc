@@ -131,6 +131,16 @@ TEST_F(ConfigsTest, EveryPipelineValidates) {
   exvis::testing::TempDir dir;
   int pipelines = 0;
   bool dub_skipped = false;
+  // A viseme model and a happy bundle from the built-in corpus, made once by `exvis say`.
+  auto builtin_bundles = [&, made = false]() mutable {
+    if (made) return;
+    const Result say = exvis("say hello -e happy --no-page -o " + quoted(dir.path() / "s.glb") +
+                                 " --save-viseme-model " + quoted(dir.path() / "v.visemes") +
+                                 " --save-expressions " + quoted(dir.path() / "b"),
+                             dir.path());
+    ASSERT_EQ(say.exit_code, 0) << say.err;
+    made = true;
+  };
   for (const auto& entry : fs::directory_iterator(fs::path(EXVIS_SOURCE_DIR) / "configs")) {
     if (entry.path().extension() != ".yaml") continue;
     StatusOr<std::string> text = read_file(entry.path());
@@ -147,6 +157,18 @@ TEST_F(ConfigsTest, EveryPipelineValidates) {
       }
       ASSERT_TRUE(trained_) << train_log_;
       arguments += " --set happy.bundle=" + quoted(bundle());
+    }
+    if (name == "configs/say_happy.yaml") {
+      builtin_bundles();
+      arguments += " --set neutral.bundle=" + quoted(dir.path() / "v.visemes") +
+                   " --set happy.bundle=" + quoted(dir.path() / "b" / "happy.bundle");
+    }
+    if (name == "configs/batch_dub.yaml") {
+      // A batch graph: the manifest gives each line's input, bundle and output.
+      builtin_bundles();
+      arguments += " --set neutral.path=" + quoted(dir.path() / "take.npy") +
+                   " --set happy.bundle=" + quoted(dir.path() / "b" / "happy.bundle") +
+                   " --set glb.path=" + quoted(dir.path() / "out.glb");
     }
     const Result result = exvis(arguments, dir.path());
     EXPECT_EQ(result.exit_code, 0) << name << ": " << result.err;

@@ -173,6 +173,30 @@ TEST(ViewerPage, BadInputIsNamedAndWritesNothing) {
   EXPECT_NE(error(in).find(file.string()), std::string::npos);  // the file is named
 }
 
+// Takes that span few dimensions (synthesized speech, a still face) keep only the components
+// that have variance, and play back exactly.
+TEST(ViewerPage, LowRankAndStillTakesPlayBack) {
+  const Frames& neutral = corpus().takes[0].sequence.frames;
+  Frames low(neutral.rows(), neutral.cols());
+  for (Eigen::Index t = 0; t < low.rows(); ++t) {
+    const float a = std::sin(0.2f * static_cast<float>(t)), b = std::cos(0.05f * static_cast<float>(t));
+    low.row(t) = neutral.row(0) + a * (neutral.row(5) - neutral.row(0)) + b * (neutral.row(9) - neutral.row(0));
+  }
+  Frames still = neutral.topRows(1).replicate(20, 1);
+  testing::TempDir dir;
+  for (const Frames* frames : {&low, &still}) {
+    ViewerInput in;
+    in.tracks = {{"take", frames, ""}};
+    const Status s = write_viewer_page(dir.path() / "v.html", in);
+    ASSERT_TRUE(s.ok()) << (frames == &low ? "low rank: " : "still: ") << s.message();
+    StatusOr<std::string> html = read_file(dir.path() / "v.html");
+    ASSERT_TRUE(html.ok());
+    const json mesh = page_data(*html)["mesh"];
+    EXPECT_LE(mesh["components"].get<int>(), frames == &low ? 2 : 1);
+    EXPECT_LT(mesh["max_error"].get<double>(), 1e-3);
+  }
+}
+
 TEST(PageHelpers, EscapeAndScriptSafety) {
   EXPECT_EQ(escape_html("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
   EXPECT_EQ(script_safe("x = '</script>'; y = 1 < 2;"), "x = '<\\/script>'; y = 1 < 2;");

@@ -1,1 +1,1 @@
-exvis_add_tests(LIBS exvis_modules exvis_formats)
+exvis_add_tests(LIBS exvis_modules exvis_formats exvis_synthetic)

@@ -1,0 +1,402 @@
+// Saving and loading viseme bundles (bundle.yaml + checksummed .npy arrays).
+#include "models/viseme/viseme_bundle.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cstring>
+#include <sstream>
+#include <system_error>
+
+#include <yaml-cpp/yaml.h>
+
+#include "base/file_util.h"
+#include "base/npy.h"
+#include "base/sha256.h"
+#include "base/yaml_reader.h"
+
+namespace exvis::viseme {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string exact(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
+}
+
+Status emit_array(YAML::Emitter& out, const fs::path& folder, const std::string& name,
+                  const npy::Array& array) {
+  const std::string file = name + ".npy";
+  const std::string bytes = npy::serialize(array);
+  if (Status s = write_file_atomically(folder / file, bytes); !s.ok()) return s;
+  out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "file" << YAML::Value << file;
+  out << YAML::Key << "dtype" << YAML::Value << npy::dtype_descr(array.dtype);
+  out << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int64_t d : array.shape) out << d;
+  out << YAML::EndSeq;
+  out << YAML::Key << "sha256" << YAML::Value << sha256_hex(bytes);
+  out << YAML::EndMap;
+  return ok_status();
+}
+
+RowMatrixXd class_matrix(const VisemeModel& m, Eigen::VectorXd VisemeClass::*field) {
+  RowMatrixXd out(static_cast<Eigen::Index>(m.classes.size()), m.shape.size());
+  for (size_t c = 0; c < m.classes.size(); ++c) {
+    out.row(static_cast<Eigen::Index>(c)) = (m.classes[c].*field).transpose();
+  }
+  return out;
+}
+
+fs::path temporary_folder(const fs::path& folder, const char* suffix) {
+  fs::path temp = folder;
+  temp += std::string(".tmp.") + std::to_string(::getpid()) + suffix;
+  return temp;
+}
+
+Status check_model(const VisemeModel& m) {
+  const Eigen::Index k = m.shape.size();
+  if (k == 0 || m.classes.empty() || m.mixing.rows() != k || m.mixing.cols() != k ||
+      m.unmixing.rows() != k || m.unmixing.cols() != k || m.offset.size() != k ||
+      static_cast<Eigen::Index>(m.coarticulation.size()) != k) {
+    return invalid_input("the viseme model is incomplete (" + std::to_string(k) + " components, " +
+                         std::to_string(m.classes.size()) + " classes)");
+  }
+  for (const VisemeClass& c : m.classes) {
+    if (c.target.size() != k || c.spread.size() != k || c.dominance.size() != k ||
+        c.width.size() != k) {
+      return invalid_input("the viseme model is incomplete: class '" + c.label + "'");
+    }
+  }
+  return ok_status();
+}
+
+struct Loader {
+  const yaml::MapReader& doc;
+  fs::path folder;
+
+  StatusOr<npy::Array> array(const yaml::MapReader& arrays, std::string_view key,
+                             npy::DType dtype, const std::vector<int64_t>& shape) const {
+    StatusOr<yaml::MapReader> entry = arrays.map(key);
+    if (!entry.ok()) return entry.status();
+    StatusOr<std::string> file = entry->string("file");
+    if (!file.ok()) return file.status();
+    StatusOr<std::string> sha = entry->string("sha256");
+    if (!sha.ok()) return sha.status();
+    const std::string where = doc.file() + ": " + arrays.path(key);
+    StatusOr<std::string> bytes = read_file(folder / *file);
+    if (!bytes.ok()) {
+      return invalid_input(where + ": cannot read '" + *file + "': " + bytes.status().message());
+    }
+    if (sha256_hex(*bytes) != *sha) {
+      return invalid_input(where + ": file '" + *file +
+                           "' does not match its sha256 (corrupted or replaced)");
+    }
+    StatusOr<npy::Array> a = npy::parse(*bytes, *file);
+    if (!a.ok()) return invalid_input(where + ": " + a.status().message());
+    if (a->dtype != dtype) {
+      return invalid_input(where + ": file '" + *file + "' has dtype " +
+                           npy::dtype_descr(a->dtype) + ", expected " + npy::dtype_descr(dtype));
+    }
+    if (a->shape != shape) {
+      npy::Array want;
+      want.shape = shape;
+      return invalid_input(where + ": file '" + *file + "' is " + a->shape_string() +
+                           ", expected " + want.shape_string());
+    }
+    return a;
+  }
+
+  StatusOr<Eigen::MatrixXd> matrix(const yaml::MapReader& arrays, std::string_view key, int64_t rows,
+                                   int64_t cols) const {
+    StatusOr<npy::Array> a = array(arrays, key, npy::DType::kFloat64, {rows, cols});
+    if (!a.ok()) return a.status();
+    return npy::to_matrix(*a, std::string(key));
+  }
+
+  StatusOr<Eigen::VectorXd> vector(const yaml::MapReader& arrays, std::string_view key,
+                                   int64_t n) const {
+    StatusOr<npy::Array> a = array(arrays, key, npy::DType::kFloat64, {n});
+    if (!a.ok()) return a.status();
+    StatusOr<Eigen::MatrixXd> m = npy::to_matrix(*a, std::string(key));
+    if (!m.ok()) return m.status();
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->data(), m->size()));
+  }
+};
+
+}  // namespace
+
+Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool overwrite) {
+  if (Status s = check_model(m); !s.ok()) return s;
+  std::error_code ec;
+  if (fs::exists(folder, ec) && !overwrite) {
+    return invalid_input("'" + folder.string() + "' exists already; not overwriting it (use --force)");
+  }
+  const fs::path temp = temporary_folder(folder, "");
+  fs::remove_all(temp, ec);
+  if (!fs::create_directories(temp, ec) || ec) {
+    return io_error("cannot create '" + temp.string() + "': " + ec.message());
+  }
+  auto fail = [&](Status s) {
+    std::error_code ignored;
+    fs::remove_all(temp, ignored);
+    return s.with_context("saving '" + folder.string() + "'");
+  };
+  const int k = m.shape.size();
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "schema_version" << YAML::Value << kVisemeSchemaVersion;
+  out << YAML::Key << "kind" << YAML::Value << "exvis.viseme";
+  out << YAML::Key << "basis" << YAML::Value << m.basis;
+  out << YAML::Key << "grouping" << YAML::Value << m.grouping_name;
+  out << YAML::Key << "dimensions" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "values" << YAML::Value << m.shape.dims();
+  out << YAML::Key << "components" << YAML::Value << k;
+  out << YAML::Key << "classes" << YAML::Value << m.classes.size() << YAML::EndMap;
+  out << YAML::Key << "classes" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const VisemeClass& c : m.classes) out << c.label;
+  out << YAML::EndSeq;
+  out << YAML::Key << "phones" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const auto& [phone, cls] : m.phone_class) {
+    out << YAML::Key << phone << YAML::Value << m.classes[static_cast<size_t>(cls)].label;
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "backed_off" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const auto& [phone, from] : m.backed_off) out << YAML::Key << phone << YAML::Value << from;
+  out << YAML::EndMap;
+
+  RowMatrixXd coart(k, 3);
+  for (int j = 0; j < k; ++j) {
+    coart(j, 0) = m.coarticulation[j].anticipation;
+    coart(j, 1) = m.coarticulation[j].carryover;
+    coart(j, 2) = m.coarticulation[j].plateau;
+  }
+  out << YAML::Key << "arrays" << YAML::Value << YAML::BeginMap;
+  const std::vector<std::pair<std::string, npy::Array>> arrays = {
+      {"shape_mean", npy::from_vector(m.shape.mean)},
+      {"shape_components", npy::from_matrix(m.shape.components)},
+      {"shape_explained_variance", npy::from_vector(m.shape.explained_variance)},
+      {"mixing", npy::from_matrix(RowMatrixXd(m.mixing))},
+      {"unmixing", npy::from_matrix(RowMatrixXd(m.unmixing))},
+      {"offset", npy::from_vector(m.offset)},
+      {"targets", npy::from_matrix(class_matrix(m, &VisemeClass::target))},
+      {"spread", npy::from_matrix(class_matrix(m, &VisemeClass::spread))},
+      {"dominance", npy::from_matrix(class_matrix(m, &VisemeClass::dominance))},
+      {"width", npy::from_matrix(class_matrix(m, &VisemeClass::width))},
+      {"coarticulation", npy::from_matrix(coart)},
+  };
+  for (const auto& [name, a] : arrays) {
+    if (Status s = emit_array(out, temp, name, a); !s.ok()) return fail(s);
+  }
+  if (!m.topology.empty()) {
+    npy::Array tri;
+    tri.dtype = npy::DType::kInt32;
+    tri.shape = {m.topology.triangles.rows(), 3};
+    tri.data.resize(static_cast<size_t>(m.topology.triangles.size()) * 4);
+    std::memcpy(tri.data.data(), m.topology.triangles.data(), tri.data.size());
+    if (Status s = emit_array(out, temp, "triangles", tri); !s.ok()) return fail(s);
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "shape_model" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+      << "total_variance" << YAML::Value << exact(m.shape.total_variance) << YAML::EndMap;
+  out << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "takes" << YAML::Value << YAML::Flow << m.training_takes;
+  out << YAML::Key << "frames" << YAML::Value << m.report.frames;
+  out << YAML::Key << "segments" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const VisemeClass& c : m.classes) out << c.segments;
+  out << YAML::EndSeq;
+  out << YAML::Key << "rms_error" << YAML::Value << exact(m.report.rms_coefficient_error);
+  out << YAML::Key << "rms_baseline" << YAML::Value << exact(m.report.rms_baseline);
+  out << YAML::Key << "exvis_version" << YAML::Value << EXVIS_VERSION;
+  out << YAML::EndMap << YAML::EndMap;
+  if (!out.good()) return fail(internal_error("yaml emitter: " + out.GetLastError()));
+  if (Status w = write_file_atomically(temp / "bundle.yaml", std::string(out.c_str()) + "\n");
+      !w.ok()) {
+    return fail(w);
+  }
+  fs::path old;
+  if (fs::exists(folder, ec)) {
+    old = temporary_folder(folder, ".old");
+    fs::rename(folder, old, ec);
+    if (ec) return fail(io_error("cannot move the old '" + folder.string() + "' aside: " + ec.message()));
+  }
+  fs::rename(temp, folder, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (!old.empty()) fs::rename(old, folder, ignored);
+    return fail(io_error("cannot move the bundle into place: " + ec.message()));
+  }
+  if (!old.empty()) fs::remove_all(old, ec);
+  return ok_status();
+}
+
+StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
+  StatusOr<yaml::MapReader> doc = yaml::MapReader::load_file(folder / "bundle.yaml");
+  if (!doc.ok()) return doc.status();
+  const Loader load{*doc, folder};
+  StatusOr<std::string> kind = doc->string("kind");
+  if (!kind.ok()) return kind.status();
+  if (*kind != "exvis.viseme") {
+    return invalid_input(doc->where("kind") + ": expected 'exvis.viseme', got '" + *kind +
+                         "' (is this an expression bundle?)");
+  }
+  StatusOr<int64_t> version = doc->integer("schema_version");
+  if (!version.ok()) return version.status();
+  if (*version != kVisemeSchemaVersion) {
+    return invalid_input(doc->where("schema_version") + ": expected " +
+                         std::to_string(kVisemeSchemaVersion) + ", got " + std::to_string(*version));
+  }
+  VisemeModel m;
+  StatusOr<std::string> basis = doc->string("basis");
+  if (!basis.ok()) return basis.status();
+  if (*basis != "ica" && *basis != "pca") {
+    return invalid_input(doc->where("basis") + ": expected ica or pca, got '" + *basis + "'");
+  }
+  m.basis = *basis;
+  if (std::optional<std::string> g = doc->optional_string("grouping")) m.grouping_name = *g;
+  StatusOr<yaml::MapReader> dims = doc->map("dimensions");
+  if (!dims.ok()) return dims.status();
+  StatusOr<int64_t> values = dims->integer("values");
+  StatusOr<int64_t> k = dims->integer("components");
+  if (!values.ok()) return values.status();
+  if (!k.ok()) return k.status();
+  StatusOr<std::vector<std::string>> labels = doc->strings("classes");
+  if (!labels.ok()) return labels.status();
+  const auto classes = static_cast<int64_t>(labels->size());
+  if (*values < 3 || *values % 3 != 0 || *k < 1 || classes < 1) {
+    return invalid_input(doc->where("dimensions") +
+                         ": expected values a multiple of 3, components >= 1 and classes");
+  }
+  StatusOr<yaml::MapReader> arrays = doc->map("arrays");
+  if (!arrays.ok()) return arrays.status();
+  StatusOr<npy::Array> mean = load.array(*arrays, "shape_mean", npy::DType::kFloat32, {*values});
+  if (!mean.ok()) return mean.status();
+  StatusOr<npy::Array> comps =
+      load.array(*arrays, "shape_components", npy::DType::kFloat32, {*k, *values});
+  if (!comps.ok()) return comps.status();
+  StatusOr<RowMatrixXf> mean_m = npy::to_matrix_f(*mean, "shape_mean");
+  StatusOr<RowMatrixXf> comps_m = npy::to_matrix_f(*comps, "shape_components");
+  if (!mean_m.ok()) return mean_m.status();
+  if (!comps_m.ok()) return comps_m.status();
+  m.shape.mean = Eigen::Map<const Eigen::VectorXf>(mean_m->data(), mean_m->size());
+  m.shape.components = *comps_m;
+  StatusOr<Eigen::VectorXd> ev = load.vector(*arrays, "shape_explained_variance", *k);
+  if (!ev.ok()) return ev.status();
+  m.shape.explained_variance = *ev;
+  if (StatusOr<yaml::MapReader> sm = doc->map("shape_model"); sm.ok()) {
+    if (StatusOr<double> tv = sm->number("total_variance"); tv.ok()) m.shape.total_variance = *tv;
+  }
+  StatusOr<Eigen::MatrixXd> mixing = load.matrix(*arrays, "mixing", *k, *k);
+  if (!mixing.ok()) return mixing.status();
+  StatusOr<Eigen::MatrixXd> unmixing = load.matrix(*arrays, "unmixing", *k, *k);
+  if (!unmixing.ok()) return unmixing.status();
+  StatusOr<Eigen::VectorXd> offset = load.vector(*arrays, "offset", *k);
+  if (!offset.ok()) return offset.status();
+  m.mixing = *mixing;
+  m.unmixing = *unmixing;
+  m.offset = *offset;
+  std::array<StatusOr<Eigen::MatrixXd>, 4> per_class = {
+      load.matrix(*arrays, "targets", classes, *k), load.matrix(*arrays, "spread", classes, *k),
+      load.matrix(*arrays, "dominance", classes, *k), load.matrix(*arrays, "width", classes, *k)};
+  for (const auto& a : per_class) {
+    if (!a.ok()) return a.status();
+  }
+  StatusOr<Eigen::MatrixXd> coart = load.matrix(*arrays, "coarticulation", *k, 3);
+  if (!coart.ok()) return coart.status();
+  for (int64_t j = 0; j < *k; ++j) {
+    const Coarticulation co{(*coart)(j, 0), (*coart)(j, 1), (*coart)(j, 2)};
+    if (!(co.anticipation > 0) || !(co.carryover > 0) || !(co.plateau >= 0)) {
+      return invalid_input(doc->file() + ": " + arrays->path("coarticulation") + ": row " +
+                           std::to_string(j) + ": widths must be > 0 and the plateau >= 0");
+    }
+    m.coarticulation.push_back(co);
+  }
+  std::vector<int64_t> segments;
+  if (StatusOr<yaml::MapReader> tr = doc->map("training"); tr.ok()) {
+    if (auto t = tr->strings("takes"); t.ok()) m.training_takes = *t;
+    if (auto f = tr->integer("frames"); f.ok()) m.report.frames = *f;
+    if (auto s = tr->integers("segments"); s.ok()) segments = *s;
+    if (auto r = tr->number("rms_error"); r.ok()) m.report.rms_coefficient_error = *r;
+    if (auto r = tr->number("rms_baseline"); r.ok()) m.report.rms_baseline = *r;
+    m.report.takes = static_cast<int>(m.training_takes.size());
+  }
+  std::map<std::string, int> index;
+  for (int64_t c = 0; c < classes; ++c) {
+    VisemeClass vc;
+    vc.label = (*labels)[static_cast<size_t>(c)];
+    vc.target = per_class[0]->row(c).transpose();
+    vc.spread = per_class[1]->row(c).transpose();
+    vc.dominance = per_class[2]->row(c).transpose();
+    vc.width = per_class[3]->row(c).transpose();
+    if (!(vc.dominance.array() > 0).all() || !(vc.width.array() > 0).all()) {
+      return invalid_input(doc->file() + ": arrays.dominance/width: class '" + vc.label +
+                           "' has a value <= 0");
+    }
+    if (c < static_cast<int64_t>(segments.size())) vc.segments = static_cast<int>(segments[c]);
+    if (!index.emplace(vc.label, static_cast<int>(c)).second) {
+      return invalid_input(doc->where("classes") + ": class '" + vc.label + "' is listed twice");
+    }
+    m.classes.push_back(std::move(vc));
+  }
+  if (index.count(std::string(kSilence)) == 0) {
+    return invalid_input(doc->where("classes") + ": no 'sil' class");
+  }
+  StatusOr<yaml::MapReader> phones = doc->map("phones");
+  if (!phones.ok()) return phones.status();
+  StatusOr<yaml::MapReader> backed = doc->map("backed_off");
+  try {
+    for (const auto& item : phones->node()) {
+      const std::string phone = item.first.as<std::string>();
+      if (!item.second.IsScalar()) {
+        return invalid_input(phones->where(phone) + ": expected a class label");
+      }
+      const std::string cls = item.second.as<std::string>();
+      auto it = index.find(cls);
+      if (it == index.end()) {
+        return invalid_input(phones->where(phone) + ": unknown class '" + cls + "'");
+      }
+      m.phone_class.emplace(normalize_phone(phone), it->second);
+    }
+    if (backed.ok()) {
+      for (const auto& item : backed->node()) {
+        m.backed_off.emplace(item.first.as<std::string>(), item.second.as<std::string>());
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    return invalid_input(doc->file() + ": phones / backed_off: expected maps of phone labels (" +
+                         e.what() + ")");
+  }
+  m.phone_class.emplace(std::string(kSilence), index.at(std::string(kSilence)));
+  if (arrays->has("triangles")) {
+    StatusOr<yaml::MapReader> entry = arrays->map("triangles");
+    if (!entry.ok()) return entry.status();
+    StatusOr<std::vector<int64_t>> shape = entry->integers("shape");
+    if (!shape.ok()) return shape.status();
+    const int64_t rows = shape->empty() ? 0 : (*shape)[0];
+    StatusOr<npy::Array> tri = load.array(*arrays, "triangles", npy::DType::kInt32, {rows, 3});
+    if (!tri.ok()) return tri.status();
+    m.topology.triangles.resize(rows, 3);
+    std::memcpy(m.topology.triangles.data(), tri->data.data(), tri->data.size());
+    if (rows > 0 && (m.topology.triangles.minCoeff() < 0 ||
+                     m.topology.triangles.maxCoeff() >= *values / 3)) {
+      return invalid_input(doc->file() + ": arrays.triangles: vertex index out of range");
+    }
+  }
+  return m;
+}
+
+std::string describe_viseme_model(const VisemeModel& m) {
+  std::ostringstream out;
+  out << "viseme model: " << m.classes.size() << " classes (" << m.grouping_name << "), "
+      << m.phone_class.size() << " phones (" << m.backed_off.size() << " backed off), "
+      << m.shape.size() << " " << m.basis << " components of " << m.shape.dims() / 3
+      << " points\n";
+  out << "trained on " << m.training_takes.size() << " takes, " << m.report.frames
+      << " frames; rms error " << m.report.rms_coefficient_error << " (mean face "
+      << m.report.rms_baseline << ")\n";
+  return out.str();
+}
+
+}  // namespace exvis::viseme

@@ -1,0 +1,1 @@
+exvis_add_tests(LIBS exvis_viseme exvis_synthetic)
