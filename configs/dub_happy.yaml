@@ -30,8 +30,7 @@ nodes:
     params: {path: ../build/out/dub_neutral.glb}
   - id: page
     type: sink.viewer
-    inputs: {sequence: happy.sequence, neutral: neutral.sequence}
+    inputs: {sequence: happy.sequence, neutral: neutral.sequence, model: happy.bundle}
     params:
       path: ../build/out/dub_happy.html   # neutral and happy side by side, with figs. 1 and 2
-      bundle: ../build/bundles/happy.bundle
       axes: camera                        # OpenFace: y down, z away from the camera

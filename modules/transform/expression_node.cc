@@ -1,6 +1,6 @@
 // transform.expression: a neutral sequence made expressive by a trained expression bundle.
 #include <filesystem>
-#include <optional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,6 +9,7 @@
 #include "base/status.h"
 #include "models/bundle/apply.h"
 #include "models/bundle/bundle.h"
+#include "modules/transform/bundle_port.h"
 #include "models/expression/expression_model.h"
 #include "pipeline/contract.h"
 #include "pipeline/node.h"
@@ -34,6 +35,7 @@ class ExpressionNode final : public pipeline::Node {
  public:
   static constexpr pipeline::Input<Sequence> kSequence{"sequence"};
   static constexpr pipeline::Output<Sequence> kTransformed{"sequence"};
+  static constexpr pipeline::Output<bundle::Bundle> kBundleOut{"bundle"};
   static constexpr pipeline::Param<std::filesystem::path> kBundle{"bundle"};
   static constexpr pipeline::Param<std::string> kMode{"mode"};
   static constexpr pipeline::Param<std::string> kReconstruction{"reconstruction"};
@@ -41,7 +43,8 @@ class ExpressionNode final : public pipeline::Node {
   static pipeline::Contract contract() {
     pipeline::Contract c("transforms a neutral face sequence with an expression bundle");
     c.input(kSequence, "the neutral sequence; as many values a frame as the bundle's model")
-        .output(kTransformed, "the expressive sequence, in the input's pose and frame rate");
+        .output(kTransformed, "the expressive sequence, in the input's pose and frame rate")
+        .output(kBundleOut, "the bundle, for nodes that show it (sink.viewer's model input)");
     c.param(kBundle, "the expression bundle folder (NAME.bundle, from `exvis train`)").required();
     c.param(kMode,
             "how the ICs change: paper (eq. 8 as printed), level, offset, level-dyn, or default "
@@ -59,7 +62,7 @@ class ExpressionNode final : public pipeline::Node {
     path_ = params.get(kBundle);
     StatusOr<bundle::Bundle> loaded = bundle::load_bundle(path_);
     if (!loaded.ok()) return loaded.status();
-    bundle_ = *std::move(loaded);
+    bundle_ = std::make_shared<const bundle::Bundle>(*std::move(loaded));
     const std::string mode = params.get(kMode);
     if (mode == "default") {
       mode_ = bundle_->default_mode;
@@ -76,6 +79,7 @@ class ExpressionNode final : public pipeline::Node {
   }
 
   Status run(pipeline::Context& ctx) override {
+    ctx.set(kBundleOut, bundle_);
     if (ctx.has(kTransformed)) return ok_status();  // preset by the caller
     const Sequence& input = ctx.get(kSequence);
     bundle::ApplyOptions options;
@@ -89,7 +93,7 @@ class ExpressionNode final : public pipeline::Node {
 
  private:
   std::filesystem::path path_;
-  std::optional<bundle::Bundle> bundle_;
+  std::shared_ptr<const bundle::Bundle> bundle_;
   expression::TransformMode mode_ = expression::TransformMode::kPaper;
   expression::Reconstruction reconstruction_ = expression::Reconstruction::kResidual;
 };

@@ -9,6 +9,7 @@
 #include "base/sequence.h"
 #include "base/sha256.h"
 #include "models/bundle/apply.h"
+#include "modules/transform/bundle_port.h"
 #include "models/expression/expression_model.h"
 #include "pipeline/contract.h"
 #include "pipeline/node.h"
@@ -31,6 +32,7 @@ class SharedExpressionNode final : public pipeline::Node {
  public:
   static constexpr pipeline::Input<Sequence> kSequence{"sequence"};
   static constexpr pipeline::Output<Sequence> kTransformed{"sequence"};
+  static constexpr pipeline::Output<bundle::Bundle> kBundleOut{"bundle"};
   static constexpr pipeline::Param<fs::path> kBundle{"bundle"};
   static constexpr pipeline::Param<std::string> kMode{"mode"};
   static constexpr pipeline::Param<std::string> kReconstruction{"reconstruction"};
@@ -42,7 +44,8 @@ class SharedExpressionNode final : public pipeline::Node {
     pipeline::Contract c(
         "transform.expression with the bundle shared across a batch, and an intensity");
     c.input(kSequence, "the neutral sequence; as many values a frame as the bundle's model")
-        .output(kTransformed, "the expressive sequence, in the input's pose and frame rate");
+        .output(kTransformed, "the expressive sequence, in the input's pose and frame rate")
+        .output(kBundleOut, "the bundle, for nodes that show it (sink.viewer's model input)");
     c.param(kBundle, "the expression bundle folder (NAME.bundle, from `exvis train`)").required();
     c.param(kMode,
             "how the ICs change: paper (eq. 8 as printed), level, offset, level-dyn, or default "
@@ -82,6 +85,7 @@ class SharedExpressionNode final : public pipeline::Node {
   }
 
   Status run(pipeline::Context& ctx) override {
+    ctx.set(kBundleOut, bundle_);
     if (ctx.has(kTransformed)) return ok_status();
     const Sequence& input = ctx.get(kSequence);
     bundle::ApplyOptions options;

@@ -67,8 +67,9 @@ const std::string kGraph =
     "    params: {bundle: happy.bundle}\n"
     "  - id: page\n"
     "    type: sink.viewer\n"
-    "    inputs: {sequence: happy.sequence, neutral: neutral.sequence, expressive: real.sequence}\n"
-    "    params: {path: out/happy.html, bundle: happy.bundle, title: s04 happy}\n";
+    "    inputs: {sequence: happy.sequence, neutral: neutral.sequence, expressive: real.sequence,"
+    " model: happy.bundle}\n"
+    "    params: {path: out/happy.html, title: s04 happy}\n";
 
 TEST(ViewerSink, PagePlaysTheTakesWithTheBundlesFigures) {
   Fixture f;
@@ -107,13 +108,13 @@ TEST(ViewerSink, WithoutBundleOrNeutralShowsTheSequenceAlone) {
   EXPECT_FALSE(data.contains("figures"));
 }
 
-TEST(ViewerSink, BadBundleAndAxesAreNamed) {
+TEST(ViewerSink, BadModelAndAxesAreNamed) {
   Fixture f;
   pipeline::Registry registry = testing::linked_registry();
   std::string graph = kGraph;
-  graph.replace(graph.rfind("bundle: happy.bundle"), 20, "bundle: missing.bundle");
-  const std::string missing = testing::run_error(f.dir / "graph.yaml", graph, registry);
-  EXPECT_NE(missing.find("missing.bundle"), std::string::npos) << missing;
+  graph.replace(graph.find(" model: happy.bundle"), 20, " model: happy.sequence");
+  const std::string wrong = testing::run_error(f.dir / "graph.yaml", graph, registry);
+  EXPECT_NE(wrong.find("expression_bundle"), std::string::npos) << wrong;
   const std::string axes = testing::run_error(
       f.dir / "graph.yaml",
       "nodes:\n  - {id: take, type: source.npy, params: {path: neutral.npy}}\n"

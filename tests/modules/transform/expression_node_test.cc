@@ -91,8 +91,10 @@ TEST(ExpressionNode, Contract) {
   const pipeline::Contract& c = info->contract;
   ASSERT_EQ(c.inputs().size(), 1u);
   EXPECT_EQ(c.inputs()[0].type.name, "sequence");
-  ASSERT_EQ(c.outputs().size(), 1u);
+  ASSERT_EQ(c.outputs().size(), 2u);
   EXPECT_EQ(c.outputs()[0].name, "sequence");
+  EXPECT_EQ(c.outputs()[1].name, "bundle");
+  EXPECT_EQ(c.outputs()[1].type.name, "expression_bundle");
   EXPECT_TRUE(c.params()[static_cast<size_t>(c.find_param("bundle"))].required);
   EXPECT_EQ(c.params()[static_cast<size_t>(c.find_param("mode"))].summary(),
             "one of default|paper|level|offset|level-dyn, default default");
