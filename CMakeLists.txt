@@ -19,11 +19,13 @@ option(EXVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EXVIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(EXVIS_CCACHE "Compile through ccache when it is installed" ON)
 
-# Rebuilds of the several presets (release, ci, asan) share one compiler cache.
+# Rebuilds of the presets (release, ci, asan) and of other clones share one compiler cache:
+# paths under the source tree are hashed relative to it.
 if(EXVIS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(EXVIS_CCACHE_PROGRAM ccache)
   if(EXVIS_CCACHE_PROGRAM)
-    set(CMAKE_CXX_COMPILER_LAUNCHER "${EXVIS_CCACHE_PROGRAM}")
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+        CCACHE_NOHASHDIR=1 ${EXVIS_CCACHE_PROGRAM})
   endif()
 endif()
 
