@@ -190,6 +190,15 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
   for (const auto& [name, a] : arrays) {
     if (Status s = emit_array(out, temp, name, a); !s.ok()) return fail(s);
   }
+  if (!m.closure.empty()) {  // the closure constraint, when the model learned one
+    if (Status s = emit_array(out, temp, "closure_offset", npy::from_vector(m.closure.offset)); !s.ok()) {
+      return fail(s);
+    }
+    if (Status s = emit_array(out, temp, "closure_gain", npy::from_matrix(RowMatrixXd(m.closure.gain)));
+        !s.ok()) {
+      return fail(s);
+    }
+  }
   if (!m.topology.empty()) {
     npy::Array tri;
     tri.dtype = npy::DType::kInt32;
@@ -312,6 +321,14 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
                            std::to_string(j) + ": widths must be > 0 and the plateau >= 0");
     }
     m.coarticulation.push_back(co);
+  }
+  if (arrays->has("closure_offset") || arrays->has("closure_gain")) {
+    StatusOr<Eigen::VectorXd> closure_offset = load.vector(*arrays, "closure_offset", *k);
+    if (!closure_offset.ok()) return closure_offset.status();
+    StatusOr<Eigen::MatrixXd> closure_gain = load.matrix(*arrays, "closure_gain", *k, *k);
+    if (!closure_gain.ok()) return closure_gain.status();
+    m.closure.offset = *closure_offset;
+    m.closure.gain = *closure_gain;
   }
   std::vector<int64_t> segments;
   if (StatusOr<yaml::MapReader> tr = doc->map("training"); tr.ok()) {

@@ -212,6 +212,59 @@ bool is_bilabial(const std::string& label) {
   return p == "p" || p == "b" || p == "m" || p == "em";
 }
 
+// Articulatory parameters (F x k) of placed segments: the dominance-weighted targets.
+Eigen::MatrixXd predict_parameters(const VisemeModel& model, const std::vector<Placed>& segs,
+                                   int frames, double frame_rate) {
+  const int classes = static_cast<int>(model.classes.size());
+  const int k = model.shape.size();
+  Eigen::MatrixXd out(frames, k);
+  Eigen::VectorXd log_alpha(classes), targets(classes), scale(classes);
+  Eigen::MatrixXd w(frames, classes);
+  std::vector<double> scratch;
+  for (int j = 0; j < k; ++j) {
+    for (int c = 0; c < classes; ++c) {
+      log_alpha(c) = std::log(model.classes[c].dominance(j));
+      targets(c) = model.classes[c].target(j);
+      scale(c) = model.classes[c].width(j);
+    }
+    dominance_weights(segs, frames, frame_rate, log_alpha, scale, model.coarticulation[j], w,
+                      scratch);
+    out.col(j) = w * targets;
+  }
+  return out;
+}
+
+// The classes that p, b or m belong to.
+std::vector<bool> bilabial_classes(const VisemeModel& model) {
+  std::vector<bool> out(model.classes.size(), false);
+  for (const auto& [phone, c] : model.phone_class) {
+    if (is_bilabial(phone)) out[static_cast<size_t>(c)] = true;
+  }
+  return out;
+}
+
+// The closure constraint on predicted parameters s (F x k), in place: around each bilabial
+// segment centre c (half-duration h) s <- s + g (offset + gain s - s), g = exp(-((t - c) / h)^2).
+void apply_closure(const VisemeModel& model, const std::vector<Placed>& segs, double frame_rate,
+                   Eigen::MatrixXd& s) {
+  if (model.closure.empty()) return;
+  const std::vector<bool> bilabial = bilabial_classes(model);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(s.rows());
+  for (const Placed& seg : segs) {
+    if (!bilabial[static_cast<size_t>(seg.cls)]) continue;
+    const double h = std::max(seg.half, 0.5 / frame_rate);
+    for (Eigen::Index f = 0; f < s.rows(); ++f) {
+      const double z = (f / frame_rate - seg.centre) / h;
+      if (std::abs(z) < 4.0) g(f) = std::max(g(f), std::exp(-z * z));
+    }
+  }
+  for (Eigen::Index f = 0; f < s.rows(); ++f) {
+    if (g(f) == 0.0) continue;
+    const Eigen::VectorXd sealed = model.closure.offset + model.closure.gain * s.row(f).transpose();
+    s.row(f) += g(f) * (sealed.transpose() - s.row(f));
+  }
+}
+
 }  // namespace
 
 StatusOr<Grouping> default_backoff() {
@@ -390,6 +443,37 @@ StatusOr<VisemeModel> train_viseme_model(const std::vector<TrainingTake>& takes,
     for (const Eigen::VectorXd& v : centres[c]) vc.spread += (v - vc.target).cwiseAbs2();
     if (!centres[c].empty()) vc.spread = (vc.spread / static_cast<double>(centres[c].size())).cwiseSqrt();
   }
+  // The closure constraint: at the centres of the training bilabials, the real parameters as an
+  // affine function of the predicted ones (ridge least squares). Needs more centres than
+  // unknowns per component; otherwise the model has none.
+  {
+    const std::vector<bool> bilabial = bilabial_classes(model);
+    std::vector<Eigen::VectorXd> predicted, real;
+    for (const PreparedTake& t : prepared) {
+      const int f = static_cast<int>(t.coefficients.rows());
+      const Eigen::MatrixXd pred = predict_parameters(model, t.segs, f, t.frame_rate);
+      for (const Placed& seg : t.segs) {
+        if (!bilabial[static_cast<size_t>(seg.cls)]) continue;
+        const int c = std::min(f - 1, static_cast<int>(std::lround(seg.centre * t.frame_rate)));
+        predicted.push_back(pred.row(c).transpose());
+        real.push_back(t.coefficients.row(c).transpose());
+      }
+    }
+    const int n = static_cast<int>(predicted.size());
+    if (options.closure_constraint && n >= 2 * (k + 1)) {
+      Eigen::MatrixXd x(n, k + 1), y(n, k);
+      for (int i = 0; i < n; ++i) {
+        x.row(i) << predicted[i].transpose(), 1.0;
+        y.row(i) = real[i].transpose();
+      }
+      Eigen::MatrixXd xtx = x.transpose() * x;
+      const double lambda = options.ridge * std::max(xtx.trace() / (k + 1), 1e-12);
+      xtx.diagonal().head(k).array() += lambda;  // the offset is not shrunk
+      const Eigen::MatrixXd theta = xtx.ldlt().solve(x.transpose() * y);  // (k + 1) x k
+      model.closure.gain = theta.topRows(k).transpose();
+      model.closure.offset = theta.row(k).transpose();
+    }
+  }
   // Back-off: untrained phones borrow the class of a trained phone of their group.
   for (const auto& [phone, group] : options.backoff) {
     if (model.phone_class.count(phone) != 0) continue;
@@ -439,20 +523,8 @@ StatusOr<Eigen::MatrixXd> synthesize_coefficients(const VisemeModel& model, cons
                          std::to_string(model.coarticulation.size()) +
                          " coarticulation entries for " + std::to_string(k) + " components");
   }
-  Eigen::MatrixXd out(frames, k);
-  Eigen::VectorXd log_alpha(classes), targets(classes), scale(classes);
-  Eigen::MatrixXd w(frames, classes);
-  std::vector<double> scratch;
-  for (int j = 0; j < k; ++j) {
-    for (int c = 0; c < classes; ++c) {
-      log_alpha(c) = std::log(model.classes[c].dominance(j));
-      targets(c) = model.classes[c].target(j);
-      scale(c) = model.classes[c].width(j);
-    }
-    dominance_weights(*segs, frames, frame_rate, log_alpha, scale, model.coarticulation[j], w,
-                      scratch);
-    out.col(j) = w * targets;
-  }
+  Eigen::MatrixXd out = predict_parameters(model, *segs, frames, frame_rate);
+  apply_closure(model, *segs, frame_rate, out);
   Eigen::MatrixXd b = out * model.mixing.transpose();
   b.rowwise() += model.offset.transpose();
   return b;

@@ -25,10 +25,17 @@
 // frame); each class's dominance and width factor (jointly, on a grid), the two widths and the
 // plateau are chosen by coordinate descent on the training error. The result is deterministic.
 //
+// The closure constraint: a brief bilabial seal is worth little to least squares over the whole
+// face, and the lips are sealed whatever the jaw does, which a blend of targets cannot express:
+// between open vowels the blend alone leaves the lips open. So the model also learns, at the
+// centres of the training p, b, m, the real parameters as an affine function of the blended ones
+// (s_real = offset + gain s_blend, ridge least squares), and synthesis moves the blend towards
+// it around each bilabial centre c (half-duration h) with weight exp(-((t - c) / h)^2).
+//
 // Measured on the built-in corpus, leave one of the 14 sentences out (tests/models/viseme):
-// mean point error 0.31 mm (mean face 0.82 mm), r 0.91, mouth-opening r 0.91. Known limit: the
-// lips at held-out p, b, m are open 1.1 mm on average (up to 3.3 mm between open vowels; the
-// real takes: <= 0.2 mm), as least squares on the whole face values a brief seal little.
+// mean point error 0.31 mm (mean face 0.82 mm), r 0.91, mouth-opening r 0.92; the lips at the
+// 28 held-out p, b, m are open 0.26 mm on average and 0.69 mm at most (the real takes: <= 0.2 mm;
+// without the closure constraint 1.1 mm and 3.3 mm).
 //
 // Example:
 //   std::vector<TrainingTake> takes = {{&neutral.sequence, &neutral.annotation}, ...};
@@ -81,6 +88,7 @@ struct VisemeTrainOptions {
   Basis basis = Basis::kIca;  // the articulatory parameters the dominances act on
   int passes = 2;        // coordinate-descent sweeps over all parameters
   double ridge = 1e-2;   // weight of each class's mean centre frame in the target solve
+  bool closure_constraint = true;  // learn the lip seal at p, b, m (ClosureConstraint)
 };
 
 struct VisemeClass {
@@ -97,6 +105,14 @@ struct Coarticulation {
   double anticipation = 0.05;  // s, wa_j
   double carryover = 0.05;     // s, wc_j
   double plateau = 0.25;       // h_j, fraction of a segment's half-duration held at the target
+};
+
+// The closure constraint (see the file comment): near each bilabial segment centre the
+// predicted parameters s move towards offset + gain s, fitted at the training bilabials.
+struct ClosureConstraint {
+  Eigen::VectorXd offset;  // k
+  Eigen::MatrixXd gain;    // k x k
+  bool empty() const { return offset.size() == 0; }
 };
 
 struct VisemeFitReport {
@@ -118,6 +134,7 @@ struct VisemeModel {
   std::map<std::string, int> phone_class;  // normalised phone -> index into classes
   std::string grouping_name = "phones";
   std::vector<Coarticulation> coarticulation;  // k, one per shape component
+  ClosureConstraint closure;                   // empty: none (too few training bilabials)
   VisemeFitReport report;
   std::vector<std::string> training_takes;  // names of the training sequences
   std::map<std::string, std::string> backed_off;  // untrained phone -> the trained phone it uses

@@ -81,13 +81,15 @@ TEST(VisemeModel, LeaveOneSentenceOutMatchesHeldOutTakes) {
               error, baseline, r, mouth_r, bilabials, mean_bilabial, opening, mean_open);
   EXPECT_LT(error, 0.33);
   EXPECT_GT(r, 0.9);
-  EXPECT_GT(mouth_r, 0.88);
+  EXPECT_GT(mouth_r, 0.9);
   EXPECT_EQ(bilabials, 28);
-  // Known limit: the learned blend does not seal the lips at every held-out p, b, m; it leaves
-  // up to a few mm where a bilabial sits between open vowels (the real takes: <= 0.2 mm).
-  EXPECT_LT(opening, 4.5);
-  // On average the lips at a held-out p, b, m are open less than half as far as in speech overall.
-  EXPECT_LT(mean_bilabial, 0.55 * mean_open);
+  // The lips close at every held-out p, b, m. Measured: 0.26 mm on average, 0.69 mm at most
+  // (the real takes <= 0.2 mm; open vowels > 5 mm; speech 2.3 mm on average). Without the
+  // closure constraint the dominance blend alone left 1.1 mm on average and 3.3 mm at most,
+  // where a bilabial sits between open vowels.
+  EXPECT_LT(opening, 1.0);
+  EXPECT_LT(mean_bilabial, 0.4);
+  EXPECT_LT(mean_bilabial, 0.2 * mean_open);
 }
 
 VisemeModel trained_model() {
