@@ -15,6 +15,7 @@
 #include "base/npy.h"
 #include "base/sha256.h"
 #include "base/yaml_reader.h"
+#include "models/bundle/arrays.h"
 
 namespace exvis::bundle {
 namespace {
@@ -37,22 +38,6 @@ void emit_numbers(YAML::Emitter& out, const Eigen::Ref<const Eigen::VectorXd>& v
 }
 
 // Writes one array into `folder` and its entry (file, dtype, shape, sha256) into the emitter.
-Status emit_array(YAML::Emitter& out, const fs::path& folder, const std::string& name,
-                  const npy::Array& array) {
-  const std::string file = name + ".npy";
-  const std::string bytes = npy::serialize(array);
-  if (Status s = write_file_atomically(folder / file, bytes); !s.ok()) return s;
-  out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "file" << YAML::Value << file;
-  out << YAML::Key << "dtype" << YAML::Value << npy::dtype_descr(array.dtype);
-  out << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int64_t d : array.shape) out << d;
-  out << YAML::EndSeq;
-  out << YAML::Key << "sha256" << YAML::Value << sha256_hex(bytes);
-  out << YAML::EndMap;
-  return ok_status();
-}
-
 npy::Array triangles_array(const Topology& topology) {
   npy::Array a;
   a.dtype = npy::DType::kInt32;
@@ -174,51 +159,6 @@ fs::path temporary_folder(const fs::path& folder) {
 
 // ---------------------------------------------------------------- loading
 
-struct Loader {
-  const yaml::MapReader& doc;
-  fs::path folder;
-
-  StatusOr<npy::Array> array(const yaml::MapReader& arrays, std::string_view key,
-                             npy::DType dtype, std::vector<int64_t> shape) const {
-    StatusOr<yaml::MapReader> entry = arrays.map(key);
-    if (!entry.ok()) return entry.status();
-    StatusOr<std::string> file = entry->string("file");
-    if (!file.ok()) return file.status();
-    StatusOr<std::string> sha = entry->string("sha256");
-    if (!sha.ok()) return sha.status();
-    const std::string where = doc.file() + ": " + arrays.path(key);
-    StatusOr<std::string> bytes = read_file(folder / *file);
-    if (!bytes.ok()) {
-      return invalid_input(where + ": cannot read '" + *file + "': " + bytes.status().message());
-    }
-    if (sha256_hex(*bytes) != *sha) {
-      return invalid_input(where + ": file '" + *file +
-                           "' does not match its sha256 (corrupted or replaced)");
-    }
-    StatusOr<npy::Array> a = npy::parse(*bytes, *file);
-    if (!a.ok()) return invalid_input(where + ": " + a.status().message());
-    npy::Array want;
-    want.shape = shape;
-    if (a->dtype != dtype) {
-      return invalid_input(where + ": file '" + *file + "' has dtype " + npy::dtype_descr(a->dtype) +
-                           ", expected " + npy::dtype_descr(dtype));
-    }
-    if (a->shape != shape) {
-      return invalid_input(where + ": file '" + *file + "' is " + a->shape_string() + ", expected " +
-                           want.shape_string());
-    }
-    StatusOr<std::vector<int64_t>> declared = entry->integers("shape");
-    if (!declared.ok()) return declared.status();
-    if (*declared != shape) {
-      npy::Array d;
-      d.shape = *declared;
-      return invalid_input(entry->where("shape") + ": declared " + d.shape_string() + ", expected " +
-                           want.shape_string() + " from the dimensions");
-    }
-    return a;
-  }
-};
-
 StatusOr<Eigen::VectorXd> vector_of(const yaml::MapReader& m, std::string_view key, Eigen::Index k) {
   StatusOr<std::vector<double>> v = m.numbers(key);
   if (!v.ok()) return v.status();
@@ -247,7 +187,7 @@ Status load_signature(const yaml::MapReader& m, Eigen::Index k, expression::Sign
   return ok_status();
 }
 
-StatusOr<shape::ShapeModel> load_shape(const Loader& loader, const yaml::MapReader& arrays,
+StatusOr<shape::ShapeModel> load_shape(const ArrayReader& loader, const yaml::MapReader& arrays,
                                        int64_t values, int64_t k, double total_variance) {
   shape::ShapeModel s;
   StatusOr<npy::Array> mean = loader.array(arrays, "shape_mean", npy::DType::kFloat32, {values});
@@ -441,7 +381,7 @@ StatusOr<Bundle> load_bundle(const fs::path& folder) {
   if (!shape_info.ok()) return shape_info.status();
   StatusOr<double> total_variance = shape_info->number("total_variance");
   if (!total_variance.ok()) return total_variance.status();
-  Loader loader{*doc, folder};
+  ArrayReader loader{*doc, folder};
   if (auto shared = shape_info->optional_string("shared")) {
     const fs::path shared_folder = folder / *shared;
     StatusOr<std::string> text = read_file(shared_folder / "shape.yaml");
@@ -459,7 +399,7 @@ StatusOr<Bundle> load_bundle(const fs::path& folder) {
     if (!shape_doc.ok()) return shape_doc.status();
     StatusOr<yaml::MapReader> shape_arrays = shape_doc->map("arrays");
     if (!shape_arrays.ok()) return shape_arrays.status();
-    Loader shared_loader{*shape_doc, shared_folder};
+    ArrayReader shared_loader{*shape_doc, shared_folder};
     StatusOr<shape::ShapeModel> s = load_shape(shared_loader, *shape_arrays, *values, *k, *total_variance);
     if (!s.ok()) return s.status();
     m.shape = std::move(*s);

@@ -12,6 +12,7 @@
 
 #include "base/file_util.h"
 #include "base/npy.h"
+#include "models/bundle/arrays.h"
 #include "base/sha256.h"
 #include "base/yaml_reader.h"
 
@@ -24,22 +25,6 @@ std::string exact(double v) {
   char buf[32];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
-
-Status emit_array(YAML::Emitter& out, const fs::path& folder, const std::string& name,
-                  const npy::Array& array) {
-  const std::string file = name + ".npy";
-  const std::string bytes = npy::serialize(array);
-  if (Status s = write_file_atomically(folder / file, bytes); !s.ok()) return s;
-  out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "file" << YAML::Value << file;
-  out << YAML::Key << "dtype" << YAML::Value << npy::dtype_descr(array.dtype);
-  out << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int64_t d : array.shape) out << d;
-  out << YAML::EndSeq;
-  out << YAML::Key << "sha256" << YAML::Value << sha256_hex(bytes);
-  out << YAML::EndMap;
-  return ok_status();
 }
 
 RowMatrixXd class_matrix(const VisemeModel& m, Eigen::VectorXd VisemeClass::*field) {
@@ -72,59 +57,6 @@ Status check_model(const VisemeModel& m) {
   }
   return ok_status();
 }
-
-struct Loader {
-  const yaml::MapReader& doc;
-  fs::path folder;
-
-  StatusOr<npy::Array> array(const yaml::MapReader& arrays, std::string_view key,
-                             npy::DType dtype, const std::vector<int64_t>& shape) const {
-    StatusOr<yaml::MapReader> entry = arrays.map(key);
-    if (!entry.ok()) return entry.status();
-    StatusOr<std::string> file = entry->string("file");
-    if (!file.ok()) return file.status();
-    StatusOr<std::string> sha = entry->string("sha256");
-    if (!sha.ok()) return sha.status();
-    const std::string where = doc.file() + ": " + arrays.path(key);
-    StatusOr<std::string> bytes = read_file(folder / *file);
-    if (!bytes.ok()) {
-      return invalid_input(where + ": cannot read '" + *file + "': " + bytes.status().message());
-    }
-    if (sha256_hex(*bytes) != *sha) {
-      return invalid_input(where + ": file '" + *file +
-                           "' does not match its sha256 (corrupted or replaced)");
-    }
-    StatusOr<npy::Array> a = npy::parse(*bytes, *file);
-    if (!a.ok()) return invalid_input(where + ": " + a.status().message());
-    if (a->dtype != dtype) {
-      return invalid_input(where + ": file '" + *file + "' has dtype " +
-                           npy::dtype_descr(a->dtype) + ", expected " + npy::dtype_descr(dtype));
-    }
-    if (a->shape != shape) {
-      npy::Array want;
-      want.shape = shape;
-      return invalid_input(where + ": file '" + *file + "' is " + a->shape_string() +
-                           ", expected " + want.shape_string());
-    }
-    return a;
-  }
-
-  StatusOr<Eigen::MatrixXd> matrix(const yaml::MapReader& arrays, std::string_view key, int64_t rows,
-                                   int64_t cols) const {
-    StatusOr<npy::Array> a = array(arrays, key, npy::DType::kFloat64, {rows, cols});
-    if (!a.ok()) return a.status();
-    return npy::to_matrix(*a, std::string(key));
-  }
-
-  StatusOr<Eigen::VectorXd> vector(const yaml::MapReader& arrays, std::string_view key,
-                                   int64_t n) const {
-    StatusOr<npy::Array> a = array(arrays, key, npy::DType::kFloat64, {n});
-    if (!a.ok()) return a.status();
-    StatusOr<Eigen::MatrixXd> m = npy::to_matrix(*a, std::string(key));
-    if (!m.ok()) return m.status();
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->data(), m->size()));
-  }
-};
 
 }  // namespace
 
@@ -188,13 +120,13 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
       {"coarticulation", npy::from_matrix(coart)},
   };
   for (const auto& [name, a] : arrays) {
-    if (Status s = emit_array(out, temp, name, a); !s.ok()) return fail(s);
+    if (Status s = bundle::emit_array(out, temp, name, a); !s.ok()) return fail(s);
   }
   if (!m.closure.empty()) {  // the closure constraint, when the model learned one
-    if (Status s = emit_array(out, temp, "closure_offset", npy::from_vector(m.closure.offset)); !s.ok()) {
+    if (Status s = bundle::emit_array(out, temp, "closure_offset", npy::from_vector(m.closure.offset)); !s.ok()) {
       return fail(s);
     }
-    if (Status s = emit_array(out, temp, "closure_gain", npy::from_matrix(RowMatrixXd(m.closure.gain)));
+    if (Status s = bundle::emit_array(out, temp, "closure_gain", npy::from_matrix(RowMatrixXd(m.closure.gain)));
         !s.ok()) {
       return fail(s);
     }
@@ -205,7 +137,7 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
     tri.shape = {m.topology.triangles.rows(), 3};
     tri.data.resize(static_cast<size_t>(m.topology.triangles.size()) * 4);
     std::memcpy(tri.data.data(), m.topology.triangles.data(), tri.data.size());
-    if (Status s = emit_array(out, temp, "triangles", tri); !s.ok()) return fail(s);
+    if (Status s = bundle::emit_array(out, temp, "triangles", tri); !s.ok()) return fail(s);
   }
   out << YAML::EndMap;
   out << YAML::Key << "shape_model" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
@@ -244,7 +176,7 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
 StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
   StatusOr<yaml::MapReader> doc = yaml::MapReader::load_file(folder / "bundle.yaml");
   if (!doc.ok()) return doc.status();
-  const Loader load{*doc, folder};
+  const bundle::ArrayReader load{*doc, folder};
   StatusOr<std::string> kind = doc->string("kind");
   if (!kind.ok()) return kind.status();
   if (*kind != "exvis.viseme") {
