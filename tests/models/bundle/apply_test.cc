@@ -8,36 +8,23 @@
 
 #include "formats/rigid_align.h"
 #include "models/synthetic/corpus.h"
+#include "tests/support/synthetic_models.h"
 
 namespace exvis::bundle {
 namespace {
 
 struct Trained {
-  synthetic::Corpus corpus;
+  const synthetic::Corpus& corpus;
   Bundle bundle;
 };
 
-const Trained& trained() {
-  static const Trained* t = [] {
-    synthetic::CorpusOptions o;
-    o.sentences = 4;
-    o.expressions = {"happy"};
-    o.vertices = 600;
-    StatusOr<synthetic::Corpus> c = synthetic::make_corpus(o);
-    EXPECT_TRUE(c.ok()) << c.status().message();
-    std::vector<expression::TrainingPair> pairs;
-    for (int i = 0; i < 3; ++i) {
-      pairs.push_back({&c->takes[2 * i].sequence.frames, &c->takes[2 * i + 1].sequence.frames, "p"});
-    }
-    StatusOr<expression::ExpressionModel> model =
-        expression::train_expression_model(pairs, "happy", expression::TrainingOptions());
-    EXPECT_TRUE(model.ok()) << model.status().message();
-    auto* out = new Trained{*std::move(c), {}};
-    out->bundle.model = *std::move(model);
-    out->bundle.topology = out->corpus.face.topology;
-    return out;
-  }();
-  return *t;
+// The happy model of the test support as a bundle (no reference pose).
+Trained trained() {
+  const testing::HappyModel& h = testing::happy_model();
+  Trained t{h.corpus, {}};
+  t.bundle.model = h.model;
+  t.bundle.topology = h.corpus.face.topology;
+  return t;
 }
 
 // A rotation of ~17 degrees about a tilted axis and a shift: a head turned and moved.
@@ -49,7 +36,7 @@ formats::RigidTransform head_motion() {
 }
 
 TEST(ApplyBundle, IsTheModelTransformAndIntensityBlendsLinearly) {
-  const Trained& t = trained();
+  const Trained t = trained();
   const Sequence& neutral = t.corpus.takes[6].sequence;
   StatusOr<Frames> direct =
       expression::transform_frames(t.bundle.model, neutral.frames, expression::TransformMode::kLevel);
@@ -100,7 +87,7 @@ TEST(ApplyBundle, KeepsTheHeadPoseOfTheInput) {
 }
 
 TEST(ApplyBundle, MismatchedOrEmptyInputIsNamed) {
-  const Trained& t = trained();
+  const Trained t = trained();
   Sequence narrow;
   narrow.name = "take.npy";
   narrow.frames = t.corpus.takes[0].sequence.frames.leftCols(30);

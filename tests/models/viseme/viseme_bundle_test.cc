@@ -8,35 +8,13 @@
 #include "base/file_util.h"
 #include "models/synthetic/corpus.h"
 #include "tests/support/test_data.h"
+#include "tests/support/synthetic_visemes.h"
 
 namespace exvis::viseme {
 namespace {
 
-struct Trained {
-  synthetic::Corpus corpus;
-  VisemeModel model;
-};
-
-const Trained& trained() {
-  static const Trained* t = [] {
-    synthetic::CorpusOptions o;
-    o.sentences = 6;
-    o.expressions = {};
-    o.vertices = 800;
-    StatusOr<synthetic::Corpus> corpus = synthetic::make_corpus(o);
-    EXPECT_TRUE(corpus.ok());
-    auto* out = new Trained{*std::move(corpus), {}};
-    std::vector<TrainingTake> takes;
-    for (const synthetic::Take& take : out->corpus.takes) takes.push_back({&take.sequence, &take.annotation});
-    VisemeTrainOptions options;
-    options.backoff = *default_backoff();
-    StatusOr<VisemeModel> m = train_viseme_model(takes, options);
-    EXPECT_TRUE(m.ok()) << m.status().message();
-    out->model = *std::move(m);
-    return out;
-  }();
-  return *t;
-}
+using Trained = testing::VisemeFixture;
+const Trained& trained() { return testing::viseme_fixture(); }
 
 TEST(VisemeBundle, RoundTripSynthesizesIdentically) {
   const Trained& t = trained();

@@ -10,6 +10,7 @@
 #include "models/expression/expression_model.h"
 #include "models/synthetic/corpus.h"
 #include "tests/modules/support/graphs.h"
+#include "tests/support/synthetic_models.h"
 #include "tests/support/test_data.h"
 
 namespace exvis::sink {
@@ -28,25 +29,14 @@ json page_data(const fs::path& page) {
   return json::parse(html->substr(a + start.size(), b - a - start.size()));
 }
 
-// Two takes of the built-in corpus as .npy files, and a happy bundle trained on three sentences.
+// The held-out sentence of the test support's happy model as .npy files, and its bundle.
 struct Fixture {
   testing::TempDir dir;
   Fixture() {
-    synthetic::CorpusOptions o;
-    o.sentences = 4;
-    o.expressions = {"happy"};
-    o.vertices = 600;
-    StatusOr<synthetic::Corpus> c = synthetic::make_corpus(o);
-    EXPECT_TRUE(c.ok()) << c.status().message();
-    std::vector<expression::TrainingPair> pairs;
-    for (int i = 0; i < 3; ++i) {
-      pairs.push_back({&c->takes[2 * i].sequence.frames, &c->takes[2 * i + 1].sequence.frames, "p"});
-    }
-    StatusOr<expression::ExpressionModel> model =
-        expression::train_expression_model(pairs, "happy", expression::TrainingOptions());
-    EXPECT_TRUE(model.ok()) << model.status().message();
+    const testing::HappyModel& h = testing::happy_model();
+    const synthetic::Corpus* c = &h.corpus;
     bundle::Bundle b;
-    b.model = *std::move(model);
+    b.model = h.model;
     b.topology = c->face.topology;
     b.default_mode = expression::TransformMode::kLevel;
     EXPECT_TRUE(bundle::save_bundle(b, dir / "happy.bundle").ok());

@@ -11,6 +11,7 @@
 #include "models/viseme/viseme_bundle.h"
 #include "tests/modules/support/graphs.h"
 #include "tests/support/test_data.h"
+#include "tests/support/synthetic_visemes.h"
 
 namespace exvis::source {
 namespace {
@@ -20,31 +21,8 @@ using testing::linked_registry;
 using testing::run_error;
 using testing::run_yaml;
 
-struct Fixture {
-  synthetic::Corpus corpus;
-  viseme::VisemeModel model;
-};
-
-const Fixture& fixture() {
-  static const Fixture* f = [] {
-    synthetic::CorpusOptions o;
-    o.sentences = 6;
-    o.expressions = {};
-    o.vertices = 800;
-    StatusOr<synthetic::Corpus> corpus = synthetic::make_corpus(o);
-    EXPECT_TRUE(corpus.ok());
-    auto* out = new Fixture{*std::move(corpus), {}};
-    std::vector<viseme::TrainingTake> takes;
-    for (const synthetic::Take& t : out->corpus.takes) takes.push_back({&t.sequence, &t.annotation});
-    viseme::VisemeTrainOptions options;
-    options.backoff = *viseme::default_backoff();
-    StatusOr<viseme::VisemeModel> m = viseme::train_viseme_model(takes, options);
-    EXPECT_TRUE(m.ok()) << m.status().message();
-    out->model = *std::move(m);
-    return out;
-  }();
-  return *f;
-}
+using Fixture = testing::VisemeFixture;
+const Fixture& fixture() { return testing::viseme_fixture(); }
 
 std::string graph(const std::string& neutral_params, bool with_phones) {
   std::string yaml = "nodes:\n";
