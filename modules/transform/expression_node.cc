@@ -9,8 +9,8 @@
 #include "base/status.h"
 #include "models/bundle/apply.h"
 #include "models/bundle/bundle.h"
-#include "modules/transform/bundle_port.h"
 #include "models/expression/expression_model.h"
+#include "modules/transform/expression_params.h"
 #include "pipeline/contract.h"
 #include "pipeline/node.h"
 #include "pipeline/registry.h"
@@ -30,72 +30,40 @@ namespace exvis::transform {
 //      models/expression/expression_model.h), reconstruct (`reconstruction`).
 //   3. Each frame is moved back by the inverse of its fit, so the output keeps the input's head
 //      motion and coordinate frame; only the face's shape changes.
+//   4. With `intensity` a < 1 (or > 1) the result is x_in + a (x_out - x_in).
 // The output has the input's frame count, frame rate and topology.
 class ExpressionNode final : public pipeline::Node {
  public:
-  static constexpr pipeline::Input<Sequence> kSequence{"sequence"};
-  static constexpr pipeline::Output<Sequence> kTransformed{"sequence"};
-  static constexpr pipeline::Output<bundle::Bundle> kBundleOut{"bundle"};
-  static constexpr pipeline::Param<std::filesystem::path> kBundle{"bundle"};
-  static constexpr pipeline::Param<std::string> kMode{"mode"};
-  static constexpr pipeline::Param<std::string> kReconstruction{"reconstruction"};
-
   static pipeline::Contract contract() {
     pipeline::Contract c("transforms a neutral face sequence with an expression bundle");
-    c.input(kSequence, "the neutral sequence; as many values a frame as the bundle's model")
-        .output(kTransformed, "the expressive sequence, in the input's pose and frame rate")
-        .output(kBundleOut, "the bundle, for nodes that show it (sink.viewer's model input)");
-    c.param(kBundle, "the expression bundle folder (NAME.bundle, from `exvis train`)").required();
-    c.param(kMode,
-            "how the ICs change: paper (eq. 8 as printed), level, offset, level-dyn, or default "
-            "(the bundle's default_mode)")
-        .one_of({"default", "paper", "level", "offset", "level-dyn"})
-        .default_value("default");
-    c.param(kReconstruction,
-            "residual: keep what the shape model does not represent; model: paper eq. 1 only")
-        .one_of({"residual", "model"})
-        .default_value("residual");
+    add_expression_contract(c);
     return c;
   }
 
   Status configure(const pipeline::Params& params) override {
-    path_ = params.get(kBundle);
+    path_ = params.get(kBundleFolder);
     StatusOr<bundle::Bundle> loaded = bundle::load_bundle(path_);
     if (!loaded.ok()) return loaded.status();
     bundle_ = std::make_shared<const bundle::Bundle>(*std::move(loaded));
-    const std::string mode = params.get(kMode);
-    if (mode == "default") {
-      mode_ = bundle_->default_mode;
-    } else {
-      StatusOr<expression::TransformMode> parsed = expression::parse_transform_mode(mode);
-      if (!parsed.ok()) return parsed.status();
-      mode_ = *parsed;
-    }
-    StatusOr<expression::Reconstruction> reconstruction =
-        expression::parse_reconstruction(params.get(kReconstruction));
-    if (!reconstruction.ok()) return reconstruction.status();
-    reconstruction_ = *reconstruction;
+    StatusOr<bundle::ApplyOptions> options = read_expression_params(params, *bundle_);
+    if (!options.ok()) return options.status();
+    options_ = *options;
     return ok_status();
   }
 
   Status run(pipeline::Context& ctx) override {
-    ctx.set(kBundleOut, bundle_);
-    if (ctx.has(kTransformed)) return ok_status();  // preset by the caller
-    const Sequence& input = ctx.get(kSequence);
-    bundle::ApplyOptions options;
-    options.mode = mode_;
-    options.reconstruction = reconstruction_;
-    StatusOr<Sequence> output = bundle::apply_bundle(*bundle_, path_, input, options);
+    ctx.set(kBundleOutput, bundle_);
+    if (ctx.has(kExpressiveSequence)) return ok_status();  // preset by the caller
+    StatusOr<Sequence> output = bundle::apply_bundle(*bundle_, path_, ctx.get(kNeutralSequence), options_);
     if (!output.ok()) return output.status();
-    ctx.set(kTransformed, *std::move(output));
+    ctx.set(kExpressiveSequence, *std::move(output));
     return ok_status();
   }
 
  private:
   std::filesystem::path path_;
   std::shared_ptr<const bundle::Bundle> bundle_;
-  expression::TransformMode mode_ = expression::TransformMode::kPaper;
-  expression::Reconstruction reconstruction_ = expression::Reconstruction::kResidual;
+  bundle::ApplyOptions options_;
 };
 
 EXVIS_REGISTER_NODE(ExpressionNode, "transform.expression");
