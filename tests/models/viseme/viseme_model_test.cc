@@ -42,6 +42,35 @@ const NeutralCorpus& neutral_corpus() {
   return *c;
 }
 
+// Leave one of the first eight sentences out (trained on seven; fewer leave a held-out phone
+// unseen): the same measures on a smaller corpus, cheap enough for the sanitizer build, where the
+// 14-sentence test below is not built. Measured: error 0.28-0.47 mm (mean face 0.76-0.97 mm),
+// r 0.68-0.95, mouth r 0.79-0.97, lips at the 19 held-out p, b, m open 1.09 mm at most.
+TEST(VisemeModel, LeaveOneOutOfEightSentences) {
+  const NeutralCorpus& c = neutral_corpus();
+  std::vector<TrainingTake> takes = c.takes();
+  takes.resize(8);
+  VisemeTrainOptions options;
+  StatusOr<Grouping> backoff = default_backoff();
+  ASSERT_TRUE(backoff.ok()) << backoff.status().message();
+  options.backoff = *backoff;
+  StatusOr<std::vector<SynthesisScore>> scores = leave_one_out(takes, options, c.mouth());
+  ASSERT_TRUE(scores.ok()) << scores.status().message();
+  ASSERT_EQ(scores->size(), 8u);
+  int bilabials = 0;
+  for (const SynthesisScore& s : *scores) {
+    EXPECT_LT(s.mean_point_error, 0.65 * s.baseline_point_error) << s.name;
+    EXPECT_GT(s.correlation, 0.6) << s.name;
+    EXPECT_GT(s.mouth_correlation, 0.7) << s.name;
+    if (s.bilabials > 0) EXPECT_LT(s.max_bilabial_opening, 1.5) << s.name;
+    bilabials += s.bilabials;
+  }
+  EXPECT_EQ(bilabials, 19);
+}
+
+// The full evaluation: 14 folds of 13 training sentences (7 minutes under AddressSanitizer, so
+// the sanitizer build runs the five-sentence test above instead).
+#if !defined(__SANITIZE_ADDRESS__)
 TEST(VisemeModel, LeaveOneSentenceOutMatchesHeldOutTakes) {
   const NeutralCorpus& c = neutral_corpus();
   ASSERT_EQ(c.neutral.size(), 14u);
@@ -91,6 +120,7 @@ TEST(VisemeModel, LeaveOneSentenceOutMatchesHeldOutTakes) {
   EXPECT_LT(mean_bilabial, 0.4);
   EXPECT_LT(mean_bilabial, 0.2 * mean_open);
 }
+#endif
 
 VisemeModel trained_model() {
   const NeutralCorpus& c = neutral_corpus();
