@@ -62,7 +62,9 @@ TEST(VisemeModel, LeaveOneOutOfEightSentences) {
     EXPECT_LT(s.mean_point_error, 0.65 * s.baseline_point_error) << s.name;
     EXPECT_GT(s.correlation, 0.6) << s.name;
     EXPECT_GT(s.mouth_correlation, 0.7) << s.name;
-    if (s.bilabials > 0) EXPECT_LT(s.max_bilabial_opening, 1.5) << s.name;
+    if (s.bilabials > 0) {
+      EXPECT_LT(s.max_bilabial_opening, 1.5) << s.name;
+    }
     bilabials += s.bilabials;
   }
   EXPECT_EQ(bilabials, 19);
