@@ -104,4 +104,49 @@ Status AtomicFile::commit() {
   return ok_status();
 }
 
+StatusOr<StagedFolder> StagedFolder::create(const std::filesystem::path& folder) {
+  std::filesystem::path staging = folder;
+  staging += ".tmp." + std::to_string(::getpid());
+  std::error_code ec;
+  std::filesystem::remove_all(staging, ec);
+  if (!std::filesystem::create_directories(staging, ec) || ec) {
+    return io_error("cannot create '" + staging.string() + "': " +
+                    (ec ? ec.message() : std::string("it exists")));
+  }
+  return StagedFolder(folder, std::move(staging));
+}
+
+StagedFolder::StagedFolder(StagedFolder&& other) noexcept
+    : folder_(std::move(other.folder_)), staging_(std::move(other.staging_)) {
+  other.staging_.clear();
+}
+
+StagedFolder::~StagedFolder() {
+  if (staging_.empty()) return;
+  std::error_code ignored;
+  std::filesystem::remove_all(staging_, ignored);
+}
+
+Status StagedFolder::commit() {
+  std::error_code ec;
+  std::filesystem::path old;
+  if (std::filesystem::exists(folder_, ec)) {
+    old = staging_;
+    old += ".old";
+    std::filesystem::remove_all(old, ec);
+    std::filesystem::rename(folder_, old, ec);
+    if (ec) return io_error("cannot move the old '" + folder_.string() + "' aside: " + ec.message());
+  }
+  std::filesystem::rename(staging_, folder_, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (!old.empty()) std::filesystem::rename(old, folder_, ignored);
+    return io_error("cannot move '" + staging_.string() + "' into place as '" + folder_.string() +
+                    "': " + ec.message());
+  }
+  staging_.clear();
+  if (!old.empty()) std::filesystem::remove_all(old, ec);
+  return ok_status();
+}
+
 }  // namespace exvis

@@ -41,4 +41,26 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
 };
 
+// A folder that appears under its final name only when `commit()` succeeds. Until then its files
+// go to "<name>.tmp.<pid>" beside it; commit() moves an existing folder of that name aside,
+// renames the staging folder into place and only then removes the old one (restoring it if the
+// rename fails). The destructor removes an uncommitted staging folder.
+class StagedFolder {
+ public:
+  static StatusOr<StagedFolder> create(const std::filesystem::path& folder);
+  StagedFolder(StagedFolder&& other) noexcept;
+  StagedFolder& operator=(StagedFolder&&) = delete;
+  StagedFolder(const StagedFolder&) = delete;
+  ~StagedFolder();
+
+  const std::filesystem::path& path() const { return staging_; }  // where to write
+  Status commit();
+
+ private:
+  StagedFolder(std::filesystem::path folder, std::filesystem::path staging)
+      : folder_(std::move(folder)), staging_(std::move(staging)) {}
+  std::filesystem::path folder_;
+  std::filesystem::path staging_;  // empty once committed or moved from
+};
+
 }  // namespace exvis

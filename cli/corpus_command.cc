@@ -16,7 +16,6 @@
 #include <sstream>
 #include <system_error>
 
-#include <unistd.h>
 
 #include "base/file_util.h"
 #include "base/npy.h"
@@ -117,38 +116,30 @@ int run_corpus_make(const CorpusFlags& flags) {
   if (!corpus.ok()) return fail(corpus.status());
 
   // Written next to the final folder, then renamed over it: no half-written corpus is left.
-  fs::path staging = out;
-  staging += ".tmp." + std::to_string(::getpid());
-  fs::remove_all(staging, ec);
+  StatusOr<StagedFolder> staged = StagedFolder::create(out);
+  if (!staged.ok()) return fail(staged.status());
+  const fs::path staging = staged->path();
   for (const char* sub : {"takes", "truth"}) {
     fs::create_directories(staging / sub, ec);
     if (ec) return fail(io_error("cannot create '" + (staging / sub).string() + "': " + ec.message()));
   }
-  auto abandon = [&](const Status& s) {
-    fs::remove_all(staging, ec);
-    return fail(s);
-  };
   if (!flags.landmarks) {
     if (Status s = formats::write_obj(staging / "face.obj", corpus->face.rest, corpus->face.topology);
         !s.ok()) {
-      return abandon(s);
+      return fail(s);
     }
   }
   Progress progress("corpus", static_cast<int>(corpus->takes.size()));
   int done = 0;
   for (const synthetic::Take& take : corpus->takes) {
-    if (Status s = write_take(staging, take); !s.ok()) return abandon(s);
+    if (Status s = write_take(staging, take); !s.ok()) return fail(s);
     progress.update(++done, take.sequence.name);
   }
   progress.finish();
   if (Status s = write_file_atomically(staging / "corpus.yaml", manifest(*corpus, flags)); !s.ok()) {
-    return abandon(s);
+    return fail(s);
   }
-  if (fs::exists(out, ec)) fs::remove_all(out, ec);
-  if (ec) return abandon(io_error("cannot replace '" + flags.out + "': " + ec.message()));
-  fs::create_directories(fs::absolute(out).parent_path(), ec);
-  fs::rename(staging, out, ec);
-  if (ec) return abandon(io_error("cannot move the corpus to '" + flags.out + "': " + ec.message()));
+  if (Status s = staged->commit(); !s.ok()) return fail(s);
   std::cout << "wrote " << corpus->takes.size() << " takes of " << flags.sentences << " sentences ("
             << (flags.landmarks ? "68 landmarks" : std::to_string(corpus->face.rest.size() / 3) + "-vertex face")
             << ") to " << (out / "corpus.yaml").string() << "\n";

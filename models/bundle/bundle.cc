@@ -214,16 +214,10 @@ Status save_bundle(const Bundle& bundle, const fs::path& folder, const SaveOptio
   if (fs::exists(folder, ec) && !options.overwrite) {
     return invalid_input("'" + folder.string() + "' exists already; not overwriting it (use --force)");
   }
-  const fs::path temp = temporary_folder(folder);
-  fs::remove_all(temp, ec);
-  if (!fs::create_directories(temp, ec) || ec) {
-    return io_error("cannot create '" + temp.string() + "': " + ec.message());
-  }
-  auto fail = [&](Status s) {
-    std::error_code ignored;
-    fs::remove_all(temp, ignored);
-    return s.with_context("saving '" + folder.string() + "'");
-  };
+  StatusOr<StagedFolder> staged = StagedFolder::create(folder);
+  if (!staged.ok()) return staged.status();
+  const fs::path temp = staged->path();
+  auto fail = [&](Status s) { return s.with_context("saving '" + folder.string() + "'"); };
 
   const Eigen::Index k = m.shape.size();
   YAML::Emitter out;
@@ -311,19 +305,7 @@ Status save_bundle(const Bundle& bundle, const fs::path& folder, const SaveOptio
   }
 
   // Move the finished folder into place; an old bundle is removed only after that works.
-  fs::path old;
-  if (fs::exists(folder, ec)) {
-    old = temporary_folder(folder);
-    old += ".old";
-    fs::rename(folder, old, ec);
-    if (ec) return fail(io_error("cannot move the old '" + folder.string() + "' aside: " + ec.message()));
-  }
-  fs::rename(temp, folder, ec);
-  if (ec) {
-    if (!old.empty()) fs::rename(old, folder, ec);
-    return fail(io_error("cannot rename '" + temp.string() + "' to '" + folder.string() + "'"));
-  }
-  if (!old.empty()) fs::remove_all(old, ec);
+  if (Status s = staged->commit(); !s.ok()) return fail(s);
   return ok_status();
 }
 

@@ -1,7 +1,6 @@
 // Saving and loading viseme bundles (bundle.yaml + checksummed .npy arrays).
 #include "models/viseme/viseme_bundle.h"
 
-#include <unistd.h>
 
 #include <charconv>
 #include <cstring>
@@ -35,12 +34,6 @@ RowMatrixXd class_matrix(const VisemeModel& m, Eigen::VectorXd VisemeClass::*fie
   return out;
 }
 
-fs::path temporary_folder(const fs::path& folder, const char* suffix) {
-  fs::path temp = folder;
-  temp += std::string(".tmp.") + std::to_string(::getpid()) + suffix;
-  return temp;
-}
-
 Status check_model(const VisemeModel& m) {
   const Eigen::Index k = m.shape.size();
   if (k == 0 || m.classes.empty() || m.mixing.rows() != k || m.mixing.cols() != k ||
@@ -66,16 +59,10 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
   if (fs::exists(folder, ec) && !overwrite) {
     return invalid_input("'" + folder.string() + "' exists already; not overwriting it (use --force)");
   }
-  const fs::path temp = temporary_folder(folder, "");
-  fs::remove_all(temp, ec);
-  if (!fs::create_directories(temp, ec) || ec) {
-    return io_error("cannot create '" + temp.string() + "': " + ec.message());
-  }
-  auto fail = [&](Status s) {
-    std::error_code ignored;
-    fs::remove_all(temp, ignored);
-    return s.with_context("saving '" + folder.string() + "'");
-  };
+  StatusOr<StagedFolder> staged = StagedFolder::create(folder);
+  if (!staged.ok()) return staged.status();
+  const fs::path temp = staged->path();
+  auto fail = [&](Status s) { return s.with_context("saving '" + folder.string() + "'"); };
   const int k = m.shape.size();
   YAML::Emitter out;
   out << YAML::BeginMap;
@@ -157,19 +144,7 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
       !w.ok()) {
     return fail(w);
   }
-  fs::path old;
-  if (fs::exists(folder, ec)) {
-    old = temporary_folder(folder, ".old");
-    fs::rename(folder, old, ec);
-    if (ec) return fail(io_error("cannot move the old '" + folder.string() + "' aside: " + ec.message()));
-  }
-  fs::rename(temp, folder, ec);
-  if (ec) {
-    std::error_code ignored;
-    if (!old.empty()) fs::rename(old, folder, ignored);
-    return fail(io_error("cannot move the bundle into place: " + ec.message()));
-  }
-  if (!old.empty()) fs::remove_all(old, ec);
+  if (Status s = staged->commit(); !s.ok()) return fail(s);
   return ok_status();
 }
 
