@@ -331,19 +331,10 @@ TEST(GlbValidator, EveryModePassesTheKhronosValidator) {
   ASSERT_TRUE(reports.is_array());
   ASSERT_EQ(reports.size(), files.size());
   for (const nlohmann::json& report : reports) {
-    const std::string uri = report.value("uri", "?");
-    const nlohmann::json& issues = report.at("issues");
-    std::string listed;
-    for (const nlohmann::json& message : issues.at("messages")) {
-      listed += "\n  " + message.value("code", "") + " (severity " +
-                std::to_string(message.value("severity", -1)) + ") at " +
-                message.value("pointer", "") + ": " + message.value("message", "");
-    }
-    EXPECT_EQ(issues.at("numErrors").get<int>(), 0) << uri << listed;
-    EXPECT_EQ(issues.at("numWarnings").get<int>(), 0) << uri << listed;
+    testing::expect_clean_gltf_report(report);
     // The validator saw the mesh, and (except for the still mesh) the animated morph targets.
+    const std::string uri = report.value("uri", "?");
     const nlohmann::json& info = report.at("info");
-    EXPECT_EQ(info.at("drawCallCount").get<int>(), 1) << uri;
     EXPECT_EQ(info.at("animationCount").get<int>(), uri == "still.glb" ? 0 : 1) << uri;
     EXPECT_EQ(info.at("hasMorphTargets").get<bool>(), uri != "still.glb") << uri;
   }

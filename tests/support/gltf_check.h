@@ -81,6 +81,22 @@ inline nlohmann::json validate_gltf(const std::filesystem::path& script,
   return json;
 }
 
+// Expects no error and no warning in one validator report, listing its messages otherwise, and
+// one draw call (exvis writes one mesh primitive).
+inline void expect_clean_gltf_report(const nlohmann::json& report) {
+  const std::string uri = report.value("uri", "?");
+  const nlohmann::json& issues = report.at("issues");
+  std::string listed;
+  for (const nlohmann::json& message : issues.at("messages")) {
+    listed += "\n  " + message.value("code", "") + " (severity " +
+              std::to_string(message.value("severity", -1)) + ") at " +
+              message.value("pointer", "") + ": " + message.value("message", "");
+  }
+  EXPECT_EQ(issues.at("numErrors").get<int>(), 0) << uri << listed;
+  EXPECT_EQ(issues.at("numWarnings").get<int>(), 0) << uri << listed;
+  EXPECT_EQ(report.at("info").at("drawCallCount").get<int>(), 1) << uri;
+}
+
 // Asserts that the validator finds no error and no warning in each file.
 inline void expect_valid_gltf(const std::vector<std::filesystem::path>& files,
                               const std::filesystem::path& scratch) {
@@ -90,19 +106,7 @@ inline void expect_valid_gltf(const std::vector<std::filesystem::path>& files,
   const nlohmann::json reports = validate_gltf(*script, files, scratch);
   ASSERT_TRUE(reports.is_array());
   ASSERT_EQ(reports.size(), files.size());
-  for (const nlohmann::json& report : reports) {
-    const std::string uri = report.value("uri", "?");
-    const nlohmann::json& issues = report.at("issues");
-    std::string listed;
-    for (const nlohmann::json& message : issues.at("messages")) {
-      listed += "\n  " + message.value("code", "") + " (severity " +
-                std::to_string(message.value("severity", -1)) + ") at " +
-                message.value("pointer", "") + ": " + message.value("message", "");
-    }
-    EXPECT_EQ(issues.at("numErrors").get<int>(), 0) << uri << listed;
-    EXPECT_EQ(issues.at("numWarnings").get<int>(), 0) << uri << listed;
-    EXPECT_EQ(report.at("info").at("drawCallCount").get<int>(), 1) << uri;
-  }
+  for (const nlohmann::json& report : reports) expect_clean_gltf_report(report);
 }
 
 // The animation in a .glb as a viewer plays it at the keys: base positions + sum_k w_k(t)

@@ -10,6 +10,7 @@
 #include "base/file_util.h"
 #include "models/expression/expression_model.h"
 #include "models/synthetic/corpus.h"
+#include "tests/support/page_data.h"
 #include "tests/support/test_data.h"
 #include "web/assets.h"
 #include "web/page.h"
@@ -51,15 +52,7 @@ std::vector<float> floats(const std::string& b64) {
   return out;
 }
 
-// The JSON the page hands its script as window.EXVIS_DATA.
-json page_data(const std::string& html) {
-  const std::string start = "window.EXVIS_DATA = ";
-  const size_t a = html.find(start);
-  const size_t b = html.find(";\n</script>", a);
-  EXPECT_NE(a, std::string::npos);
-  EXPECT_NE(b, std::string::npos);
-  return json::parse(html.substr(a + start.size(), b - a - start.size()));
-}
+using testing::page_data;
 
 const synthetic::Corpus& corpus() {
   static const synthetic::Corpus* c = [] {

@@ -11,6 +11,7 @@
 #include "models/synthetic/corpus.h"
 #include "tests/modules/support/graphs.h"
 #include "tests/support/synthetic_models.h"
+#include "tests/support/page_data.h"
 #include "tests/support/test_data.h"
 
 namespace exvis::sink {
@@ -22,11 +23,7 @@ using nlohmann::json;
 json page_data(const fs::path& page) {
   StatusOr<std::string> html = read_file(page);
   EXPECT_TRUE(html.ok());
-  const std::string start = "window.EXVIS_DATA = ";
-  const size_t a = html->find(start);
-  const size_t b = html->find(";\n</script>", a);
-  EXPECT_NE(a, std::string::npos);
-  return json::parse(html->substr(a + start.size(), b - a - start.size()));
+  return testing::page_data(html.ok() ? *html : std::string());
 }
 
 // The held-out sentence of the test support's happy model as .npy files, and its bundle.
