@@ -12,6 +12,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -20,6 +21,7 @@
 #include <random>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 
@@ -163,7 +165,17 @@ void BM_PcaFit(benchmark::State& state) {
   state.counters["extra_MB"] = static_cast<double>(extra) / (1 << 20);
   state.counters["peak_x_data"] = peak_resets ? (data_bytes + extra) / data_bytes : 0.0;
 }
-BENCHMARK(BM_PcaFit)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+// One fit per repetition, best of three like the peers (bench/peers/pca_peers.py): the first
+// fit after the frames are read also pays the first touch of their pages by the process, which
+// on virtual machines costs more than the fit (measured: 2.2 s against 0.67 s).
+BENCHMARK(BM_PcaFit)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) {
+      return *std::min_element(v.begin(), v.end());
+    })
+    ->UseRealTime();
 
 // A model of the benchmark's size for the reconstruction timings: random unit components
 // (the kernel does not care what they are).

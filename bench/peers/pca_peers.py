@@ -11,8 +11,10 @@ Peers, each in its own process so that its peak memory is its own:
   sklearn PCA(n_components=10, svd_solver=...) for 'arpack', 'randomized' (its defaults:
   n_oversamples=10, n_iter='auto' = 7 power iterations) and 'full' (LAPACK gesdd, optional).
   NumPy reconstruction mean + b @ P, fresh output each call and into a reused buffer.
-Times are the best of REPEATS runs. Peak memory is the peak resident set during the fit above
-the resident set before it (Linux VmHWM after a reset through /proc/self/clear_refs).
+Times are the best of REPEATS runs (exvis: of the repetitions of BM_PcaFit in shape_bench); the
+first fit in a process also pays the first touch of the frames' pages, which on virtual
+machines costs more than the fit itself. Peak memory is the peak resident set during the fit
+above the resident set before it (Linux VmHWM after a reset through /proc/self/clear_refs).
 Accuracy: each fit's components against those of the first solver listed (default arpack:
 ARPACK to machine precision, tol=0) as the largest 1 - |cos| over the components, and its
 explained variances relative to that solver's.
@@ -115,7 +117,15 @@ def run_exvis(bench, input_path, work):
                     "--benchmark_out_format=json"], env=env, check=True,
                    stdout=sys.stderr)
     with open(json_path) as f:
-        runs = {r["name"]: r for r in json.load(f)["benchmarks"]}
+        entries = json.load(f)["benchmarks"]
+    runs = {r["name"]: r for r in entries if r.get("run_type") != "iteration" or
+            not r["name"].startswith("BM_PcaFit")}
+    # The fit: best of its repetitions, like the peers; its peak memory: the largest.
+    fits = [r for r in entries if r["name"].startswith("BM_PcaFit") and
+            r.get("run_type") == "iteration"]
+    best = min(fits, key=lambda r: r["real_time"])
+    runs["BM_PcaFit"] = dict(best, extra_MB=max(r["extra_MB"] for r in fits),
+                             repetitions=len(fits))
     return runs, out_dir
 
 
@@ -160,7 +170,7 @@ def main():
 
     print("exvis ...", file=sys.stderr)
     runs, out_dir = run_exvis(args.bench, input_path, args.work)
-    fit = runs["BM_PcaFit/iterations:3/real_time"]
+    fit = runs["BM_PcaFit"]
     exvis_seconds = fit["real_time"] / 1e3
     data_mib = peers[0]["data_mib"]
 
@@ -178,7 +188,7 @@ def main():
 
     fastest_peer = min(p["seconds"] for p in peers)
     print(f"\nPCA fit, {args.frames} x {args.dims} float32 ({data_mib:.0f} MiB), "
-          f"{COMPONENTS} components, best of {args.repeats}")
+          f"{COMPONENTS} components, best of {args.repeats} (exvis: of {fit['repetitions']})")
     print(f"{'':22s}{'time s':>9s}{'x exvis':>9s}{'extra MiB':>11s}{'peak/data':>11s}"
           f"{'1-|cos| vs ' + reference:>19s}{'ev rel vs ' + reference:>18s}")
     for name, seconds, extra, cos_err, ev_err in rows:

@@ -442,34 +442,50 @@ void dot_tile(const float* a, Index lda, const float* q, Index ldq, Index s, flo
   }
 }
 
+// Register tiles of the two kernels: I x J (dot) and R x J (axpy) accumulators plus the
+// operands of one step fill the SIMD registers (32 with AVX-512, 16 below). Measured on
+// 5,000 x 70,110 frames with AVX-512, a power step went from 0.22 s (4 x 4 and 2 x 8 tiles) to
+// 0.155 s: the thin products are bound by loads from L2, and larger tiles load less per FMA.
+#if defined(__AVX512F__)
+constexpr int kDotI = 4;
+constexpr int kDotJ = 6;
+constexpr int kAxpyR = 4;
+constexpr int kAxpyJ = 6;
+#else
+constexpr int kDotI = 3;
+constexpr int kDotJ = 4;
+constexpr int kAxpyR = 2;
+constexpr int kAxpyJ = 6;
+#endif
+
 using DotFn = void (*)(const float*, Index, const float*, Index, Index, float*, Index);
 template <int I, int... J>
 constexpr std::array<DotFn, sizeof...(J)> dot_row(std::integer_sequence<int, J...>) {
   return {&dot_tile<I, J + 1>...};
 }
 template <int... I>
-constexpr std::array<std::array<DotFn, 4>, sizeof...(I)> dot_table(
+constexpr std::array<std::array<DotFn, kDotJ>, sizeof...(I)> dot_table(
     std::integer_sequence<int, I...>) {
-  return {dot_row<I + 1>(std::make_integer_sequence<int, 4>())...};
+  return {dot_row<I + 1>(std::make_integer_sequence<int, kDotJ>())...};
 }
-constexpr std::array<std::array<DotFn, 4>, 4> kDot =
-    dot_table(std::make_integer_sequence<int, 4>());
+constexpr std::array<std::array<DotFn, kDotJ>, kDotI> kDot =
+    dot_table(std::make_integer_sequence<int, kDotI>());
 
-// W_b = A_b^T Q (w x b, column-major, ldw): 4 columns of A_b at a time against all of Q, so
-// A_b is read once and Q stays in L2.
+// W_b = A_b^T Q (w x b, column-major, ldw): kDotI columns of A_b at a time against all of Q,
+// so A_b is read once and Q stays in L2.
 void block_t_times(const float* a, Index lda, Index s, Index w, const float* q, Index ldq,
                    Index b, float* wb, Index ldw) {
-  for (Index i0 = 0; i0 < w; i0 += 4) {
-    const Index ni = std::min<Index>(4, w - i0);
-    for (Index j0 = 0; j0 < b; j0 += 4) {
-      const Index nj = std::min<Index>(4, b - j0);
+  for (Index i0 = 0; i0 < w; i0 += kDotI) {
+    const Index ni = std::min<Index>(kDotI, w - i0);
+    for (Index j0 = 0; j0 < b; j0 += kDotJ) {
+      const Index nj = std::min<Index>(kDotJ, b - j0);
       kDot[ni - 1][nj - 1](a + i0 * lda, lda, q + j0 * ldq, ldq, s, wb + i0 + j0 * ldw, ldw);
     }
   }
 }
 
-// y(t0 .. t0 + 2P, j) += sum_i a(t, i) wb(i, j) for J columns j (P = packet size).
-template <int J>
+// y(t0 .. t0 + R P, j) += sum_i a(t, i) wb(i, j) for J columns j (P = packet size).
+template <int R, int J>
 void axpy_tile(const float* a, Index lda, Index w, const float* wb, Index ldw, float* y,
                Index ldy) {
   using Eigen::internal::pload;
@@ -477,46 +493,44 @@ void axpy_tile(const float* a, Index lda, Index w, const float* wb, Index ldw, f
   using Eigen::internal::pset1;
   // The block's product is summed from zero and then added to Y: summed into Y's running
   // total, every step would round at the size of that total (measured: 6x the residual).
-  FloatPacket acc0[J];  // NOLINT
-  FloatPacket acc1[J];  // NOLINT
-  for (int j = 0; j < J; ++j) {
-    acc0[j] = pset1<FloatPacket>(0.0f);
-    acc1[j] = pset1<FloatPacket>(0.0f);
+  FloatPacket acc[R][J];  // NOLINT: a std::array of SIMD types drops their alignment attributes
+  for (int r = 0; r < R; ++r) {
+    for (int j = 0; j < J; ++j) acc[r][j] = pset1<FloatPacket>(0.0f);
   }
   for (Index i = 0; i < w; ++i) {
-    const FloatPacket a0 = pload<FloatPacket>(a + i * lda);
-    const FloatPacket a1 = pload<FloatPacket>(a + i * lda + kFloatPacket);
+    FloatPacket av[R];  // NOLINT
+    for (int r = 0; r < R; ++r) av[r] = pload<FloatPacket>(a + i * lda + r * kFloatPacket);
     for (int j = 0; j < J; ++j) {
       const FloatPacket c = pset1<FloatPacket>(wb[i + j * ldw]);
-      acc0[j] = pmadd(a0, c, acc0[j]);
-      acc1[j] = pmadd(a1, c, acc1[j]);
+      for (int r = 0; r < R; ++r) acc[r][j] = pmadd(av[r], c, acc[r][j]);
     }
   }
   for (int j = 0; j < J; ++j) {
     float* yj = y + j * ldy;
-    Eigen::internal::pstore(yj, Eigen::internal::padd(pload<FloatPacket>(yj), acc0[j]));
-    Eigen::internal::pstore(yj + kFloatPacket,
-                            Eigen::internal::padd(pload<FloatPacket>(yj + kFloatPacket), acc1[j]));
+    for (int r = 0; r < R; ++r) {
+      float* at = yj + r * kFloatPacket;
+      Eigen::internal::pstore(at, Eigen::internal::padd(pload<FloatPacket>(at), acc[r][j]));
+    }
   }
 }
 
 using AxpyFn = void (*)(const float*, Index, Index, const float*, Index, float*, Index);
 template <int... J>
 constexpr std::array<AxpyFn, sizeof...(J)> axpy_table(std::integer_sequence<int, J...>) {
-  return {&axpy_tile<J + 1>...};
+  return {&axpy_tile<kAxpyR, J + 1>...};
 }
-constexpr std::array<AxpyFn, 8> kAxpy = axpy_table(std::make_integer_sequence<int, 8>());
+constexpr std::array<AxpyFn, kAxpyJ> kAxpy = axpy_table(std::make_integer_sequence<int, kAxpyJ>());
 
 // Y += A_b W_b (s x b, column-major, ldy, aligned): rows in chunks that stay in L2 while all
 // columns of Y are updated from them.
 void block_times(const float* a, Index lda, Index s, Index w, const float* wb, Index ldw,
                  Index b, float* y, Index ldy) {
-  constexpr Index kRows = 2 * kFloatPacket;
+  constexpr Index kRows = kAxpyR * kFloatPacket;
   constexpr Index kChunkRows = 256;
   for (Index r0 = 0; r0 < s; r0 += kChunkRows) {
     const Index r1 = std::min(s, r0 + kChunkRows);
-    for (Index j0 = 0; j0 < b; j0 += 8) {
-      const Index nj = std::min<Index>(8, b - j0);
+    for (Index j0 = 0; j0 < b; j0 += kAxpyJ) {
+      const Index nj = std::min<Index>(kAxpyJ, b - j0);
       Index t = r0;
       for (; t + kRows <= r1; t += kRows) {
         kAxpy[nj - 1](a + t, lda, w, wb + j0 * ldw, ldw, y + j0 * ldy + t, ldy);
