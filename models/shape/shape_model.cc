@@ -515,11 +515,15 @@ void axpy_tile(const float* a, Index lda, Index w, const float* wb, Index ldw, f
 }
 
 using AxpyFn = void (*)(const float*, Index, Index, const float*, Index, float*, Index);
-template <int... J>
+template <int R, int... J>
 constexpr std::array<AxpyFn, sizeof...(J)> axpy_table(std::integer_sequence<int, J...>) {
-  return {&axpy_tile<kAxpyR, J + 1>...};
+  return {&axpy_tile<R, J + 1>...};
 }
-constexpr std::array<AxpyFn, kAxpyJ> kAxpy = axpy_table(std::make_integer_sequence<int, kAxpyJ>());
+constexpr std::array<AxpyFn, kAxpyJ> kAxpy =
+    axpy_table<kAxpyR>(std::make_integer_sequence<int, kAxpyJ>());
+// One packet of rows: what is left of a chunk after the kAxpyR-packet tiles.
+constexpr std::array<AxpyFn, kAxpyJ> kAxpyOne =
+    axpy_table<1>(std::make_integer_sequence<int, kAxpyJ>());
 
 // Y += A_b W_b (s x b, column-major, ldy, aligned): rows in chunks that stay in L2 while all
 // columns of Y are updated from them.
@@ -534,6 +538,9 @@ void block_times(const float* a, Index lda, Index s, Index w, const float* wb, I
       Index t = r0;
       for (; t + kRows <= r1; t += kRows) {
         kAxpy[nj - 1](a + t, lda, w, wb + j0 * ldw, ldw, y + j0 * ldy + t, ldy);
+      }
+      for (; t + kFloatPacket <= r1; t += kFloatPacket) {
+        kAxpyOne[nj - 1](a + t, lda, w, wb + j0 * ldw, ldw, y + j0 * ldy + t, ldy);
       }
       for (; t < r1; ++t) {
         for (Index j = j0; j < j0 + nj; ++j) {
