@@ -5,6 +5,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "base/file_util.h"
@@ -33,15 +34,28 @@ std::string js_string(const std::string& text) {
                                                nlohmann::json::error_handler_t::replace));
 }
 
-// Library files are read once per process; pages written from many threads share them.
-StatusOr<std::string> cached_file(const fs::path& file) {
-  static std::mutex mutex;
-  static std::map<fs::path, std::string> cache;
-  std::lock_guard lock(mutex);
-  if (auto it = cache.find(file); it != cache.end()) return it->second;
-  StatusOr<std::string> text = read_file(file);
-  if (!text.ok()) return text.status();
-  return cache.emplace(file, *std::move(text)).first->second;
+// The <script> HTML of a library, from the files in `dir`: built by library_html once per folder
+// and library, then shared by the pages written from every thread.
+StatusOr<std::string> make_library_html(const fs::path& dir, std::string_view library) {
+  if (library == "chart") {
+    StatusOr<std::string> chart = read_file(dir / kChart);
+    if (!chart.ok()) return chart.status();
+    return "<script>" + script_safe(*chart) + "</script>\n";
+  }
+  StatusOr<std::string> core = read_file(dir / kThreeCore);
+  if (!core.ok()) return core.status();
+  StatusOr<std::string> module = read_file(dir / kThreeModule);
+  if (!module.ok()) return module.status();
+  // three.js is ES modules only: three.module.js imports './three.core.js'. Both go into the
+  // page as strings and are imported from blob: URLs, the core's URL put in place of its
+  // relative name, so the page needs no server and no network.
+  return "<script>\nwindow.exvisThree = (() => {\n  const core = " + js_string(*core) +
+         ";\n  const module = " + js_string(*module) +
+         ";\n  const url = (text) => URL.createObjectURL(new Blob([text], "
+         "{type: 'text/javascript'}));\n"
+         "  const coreUrl = url(core);\n"
+         "  return import(url(module.split(\"'./three.core.js'\").join(JSON.stringify(coreUrl))));"
+         "\n})();\n</script>\n";
 }
 
 }  // namespace
@@ -65,31 +79,20 @@ StatusOr<fs::path> asset_dir() {
 }
 
 StatusOr<std::string> library_html(std::string_view library) {
+  if (library != "chart" && library != "three") {
+    return invalid_input("unknown page library '" + std::string(library) +
+                         "'; expected one of: chart, three");
+  }
   StatusOr<fs::path> dir = asset_dir();
   if (!dir.ok()) return dir.status();
-  if (library == "chart") {
-    StatusOr<std::string> chart = cached_file(*dir / kChart);
-    if (!chart.ok()) return chart.status();
-    return "<script>" + script_safe(*chart) + "</script>\n";
-  }
-  if (library == "three") {
-    StatusOr<std::string> core = cached_file(*dir / kThreeCore);
-    if (!core.ok()) return core.status();
-    StatusOr<std::string> module = cached_file(*dir / kThreeModule);
-    if (!module.ok()) return module.status();
-    // three.js is ES modules only: three.module.js imports './three.core.js'. Both go into the
-    // page as strings and are imported from blob: URLs, the core's URL put in place of its
-    // relative name, so the page needs no server and no network.
-    return "<script>\nwindow.exvisThree = (() => {\n  const core = " + js_string(*core) +
-           ";\n  const module = " + js_string(*module) +
-           ";\n  const url = (text) => URL.createObjectURL(new Blob([text], "
-           "{type: 'text/javascript'}));\n"
-           "  const coreUrl = url(core);\n"
-           "  return import(url(module.split(\"'./three.core.js'\").join(JSON.stringify(coreUrl))));"
-           "\n})();\n</script>\n";
-  }
-  return invalid_input("unknown page library '" + std::string(library) +
-                       "'; expected one of: chart, three");
+  static std::mutex mutex;
+  static std::map<std::pair<fs::path, std::string>, std::string> cache;
+  std::lock_guard lock(mutex);
+  auto key = std::make_pair(*dir, std::string(library));
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  StatusOr<std::string> html = make_library_html(*dir, library);
+  if (!html.ok()) return html.status();
+  return cache.emplace(std::move(key), *std::move(html)).first->second;
 }
 
 std::string escape_html(std::string_view text) {

@@ -47,13 +47,16 @@ function parseArgs(argv) {
     throw new Error('usage: node web/check_page.js PAGE.html --screenshot OUT.png [options]');
   }
   if (!Number.isInteger(o.canvases) || o.canvases < 0) throw new Error('--canvases: expected a count');
+  if (!Number.isInteger(o.timeout) || o.timeout <= 0) {
+    throw new Error('--timeout: expected milliseconds (a positive integer)');
+  }
   return o;
 }
 
 // For every <canvas> on the page: its size and how many distinct colours a downscaled copy has
-// (a blank or single-colour canvas has one). WebGL canvases are read through drawImage, which
-// works because the screenshot-time frame has just been drawn (preserveDrawingBuffer is not
-// needed: we read right after a requestAnimationFrame).
+// (a blank or single-colour canvas has one). WebGL canvases are read through drawImage after a
+// requestAnimationFrame; the viewer draws only on input, so its renderer keeps the drawing
+// buffer (preserveDrawingBuffer) for this read to see the last frame.
 async function canvasStats(page) {
   return page.evaluate(async () => {
     await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));

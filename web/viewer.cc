@@ -105,6 +105,7 @@ StatusOr<json> track_data(const ViewerInput& in) {
   json data;
   data["points"] = dims / 3;
   const bool still = (stacked.rowwise() - stacked.row(0)).cwiseAbs().maxCoeff() == 0.0f;
+  Eigen::MatrixXd b;  // the coefficients of every frame; none for a still face
   if (still) {  // one frame, or one face that does not move: no basis, just the face
     data["mean"] = float32_base64(stacked.row(0));
     data["components"] = 0;
@@ -122,25 +123,20 @@ StatusOr<json> track_data(const ViewerInput& in) {
     const int k = std::max(1, std::min(model.size(), kMaxComponents));
     model.components.conservativeResize(k, Eigen::NoChange);
     model.explained_variance.conservativeResize(k);
-    const Eigen::MatrixXd b = model.project(stacked);
+    b = model.project(stacked);
     const Frames back = model.reconstruct(b);
     data["mean"] = float32_base64(model.mean.transpose());
     data["components"] = k;
     data["basis"] = float32_base64(model.components);
     data["max_error"] = static_cast<double>((back - stacked).cwiseAbs().maxCoeff());
-    row = 0;
-    for (const ViewerTrack& t : in.tracks) {
-      data["tracks"].push_back(
-          {{"label", t.label},
-           {"frames", t.frames->rows()},
-           {"coefficients", float32_base64(b.middleRows(row, t.frames->rows()))}});
-      row += t.frames->rows();
-    }
   }
-  if (still) {
-    for (const ViewerTrack& t : in.tracks) {
-      data["tracks"].push_back({{"label", t.label}, {"frames", t.frames->rows()}, {"coefficients", ""}});
-    }
+  row = 0;
+  for (const ViewerTrack& t : in.tracks) {
+    const Eigen::Index n = t.frames->rows();
+    data["tracks"].push_back({{"label", t.label},
+                              {"frames", n},
+                              {"coefficients", still ? "" : float32_base64(b.middleRows(row, n))}});
+    row += n;
   }
   if (in.topology != nullptr && !in.topology->empty()) {
     std::vector<uint32_t> indices(in.topology->triangles.data(),
