@@ -38,11 +38,25 @@ StatusOr<std::string> read_file(const std::filesystem::path& path) {
   return buffer.str();
 }
 
-Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+Status prepare_output(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (path.empty()) return invalid_input("the output path is empty");
+  if (std::filesystem::is_directory(path, ec)) {
+    return invalid_input(path.string() + ": is a folder, expected a file name");
+  }
+  const std::filesystem::path folder = path.parent_path();
+  if (folder.empty()) return ok_status();
+  std::filesystem::create_directories(folder, ec);
+  if (ec) return io_error(folder.string() + ": cannot create the output folder: " + ec.message());
+  return ok_status();
+}
+
+Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes,
+                             Durability durability) {
   StatusOr<AtomicFile> file = AtomicFile::create(path);
   if (!file.ok()) return file.status();
   if (Status s = file->write(bytes); !s.ok()) return s;
-  return file->commit();
+  return file->commit(durability);
 }
 
 StatusOr<AtomicFile> AtomicFile::create(const std::filesystem::path& path) {
@@ -82,9 +96,10 @@ Status AtomicFile::write(const void* data, size_t size) {
   return ok_status();
 }
 
-Status AtomicFile::commit() {
+Status AtomicFile::commit(Durability durability) {
   if (file_ == nullptr) return internal_error("commit of a closed file " + quoted(path_));
-  bool good = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
+  bool good = std::fflush(file_) == 0 &&
+              (durability == Durability::kAtomicOnly || ::fsync(::fileno(file_)) == 0);
   good = (std::fclose(file_) == 0) && good;
   file_ = nullptr;
   if (!good) {

@@ -12,8 +12,20 @@ namespace exvis {
 
 StatusOr<std::string> read_file(const std::filesystem::path& path);
 
+// Checks an output file's path before it is written: creates the folders leading to it (a run
+// may write into a fresh folder) and refuses a path that names an existing folder. The file
+// itself is written atomically by the caller.
+Status prepare_output(const std::filesystem::path& path);
+
+// Whether a commit waits for the data to reach the disk (fsync) before the rename. kAtomicOnly
+// still never shows a half-written file under the final name, but after a power cut the file
+// may be missing or empty: for files that are checked before they are trusted (checksummed
+// records), where a flush per file would serialise writers on the file system's journal.
+enum class Durability { kSynced, kAtomicOnly };
+
 // Writes `bytes` to a temporary file beside `path`, flushes it and renames it over `path`.
-Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes,
+                             Durability durability = Durability::kSynced);
 
 // A file that appears under its final name only when `commit()` succeeds. Until then the data go
 // to "<name>.tmp.<pid>.<n>" in the same folder; the destructor removes an uncommitted temporary.
@@ -27,7 +39,7 @@ class AtomicFile {
 
   Status write(const void* data, size_t size);
   Status write(std::string_view text) { return write(text.data(), text.size()); }
-  Status commit();  // flush, fsync, rename
+  Status commit(Durability durability = Durability::kSynced);  // flush, fsync, rename
 
   const std::filesystem::path& path() const { return path_; }
 

@@ -14,10 +14,10 @@
 #include <iostream>
 #include <memory>
 
+#include "base/file_util.h"
 #include "cli/commands.h"
+#include "formats/corpus.h"
 #include "formats/gltf.h"
-#include "formats/htk_lab.h"
-#include "formats/textgrid.h"
 #include "models/bundle/apply.h"
 #include "models/bundle/bundle.h"
 #include "models/synthetic/corpus.h"
@@ -57,13 +57,6 @@ bool is_builtin_style(const std::string& name) {
   return name == "happy" || name == "sad" || name == "angry";
 }
 
-StatusOr<Annotation> read_phones(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".lab") return formats::read_htk_lab(path);
-  return formats::read_textgrid(path, {});
-}
-
 fs::path sibling(const fs::path& out, const std::string& suffix, const std::string& ext) {
   return out.parent_path() / (out.stem().string() + suffix + ext);
 }
@@ -87,7 +80,7 @@ int run_say(const SayFlags& flags) {
   Annotation phones;
   std::optional<viseme::SpokenText> spoken;
   if (!flags.phones.empty()) {
-    StatusOr<Annotation> read = read_phones(flags.phones);
+    StatusOr<Annotation> read = formats::read_annotation(flags.phones);
     if (!read.ok()) return fail(read.status());
     phones = *std::move(read);
   } else {
@@ -151,8 +144,6 @@ int run_say(const SayFlags& flags) {
 
   // Each expression in turn, applied to the synthesized neutral face.
   std::vector<std::pair<std::string, Sequence>> results;
-  std::vector<expression::ExpressionModel> builtin_models;
-  builtin_models.reserve(flags.expressions.size());
   for (const std::string& e : flags.expressions) {
     bundle::Bundle b;
     std::string label;
@@ -192,8 +183,7 @@ int run_say(const SayFlags& flags) {
     results.emplace_back(label, *std::move(x));
   }
 
-  std::error_code ec;
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path(), ec);
+  if (Status s = prepare_output(out); !s.ok()) return fail(s);
   formats::GlbOptions glb;
   glb.position_scale = flags.position_scale;
   glb.normals = !neutral->topology.empty();

@@ -37,13 +37,13 @@ StatusOr<std::string> checksum(const fs::path& path) {
   return h.hex_digest();
 }
 
-StatusOr<Annotation> read_annotation(const fs::path& path) {
+}  // namespace
+
+StatusOr<Annotation> read_annotation(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".lab") return read_htk_lab(path);
   return read_textgrid(path);
 }
-
-}  // namespace
 
 std::vector<std::string> Corpus::expressions() const {
   std::vector<std::string> out;

@@ -72,6 +72,10 @@ struct CorpusLoadOptions {
 
 StatusOr<Corpus> load_corpus(const std::filesystem::path& manifest, const CorpusLoadOptions& options = {});
 
+// Reads a phone annotation by extension: .lab is an HTK label file, anything else a Praat
+// TextGrid (its "phones" tier).
+StatusOr<Annotation> read_annotation(const std::filesystem::path& path);
+
 // Reads one take by format name ("openface_csv", "obj", "npy" or "" = by extension).
 StatusOr<Sequence> read_take(const std::filesystem::path& path, const std::string& format,
                              double frame_rate);

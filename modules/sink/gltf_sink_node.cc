@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "base/file_util.h"
 #include "base/sequence.h"
 #include "base/status.h"
 #include "formats/gltf.h"
 #include "modules/sink/morph_basis.h"
-#include "modules/sink/output_path.h"
 #include "pipeline/contract.h"
 #include "pipeline/node.h"
 #include "pipeline/registry.h"

@@ -2,10 +2,10 @@
 #include <filesystem>
 #include <string>
 
+#include "base/file_util.h"
 #include "base/sequence.h"
 #include "base/status.h"
 #include "formats/npy_sequence.h"
-#include "modules/sink/output_path.h"
 #include "pipeline/contract.h"
 #include "pipeline/node.h"
 #include "pipeline/registry.h"

@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "base/file_util.h"
 #include "base/sequence.h"
 #include "base/status.h"
 #include "models/bundle/apply.h"
 #include "models/bundle/bundle.h"
 #include "modules/transform/bundle_port.h"
-#include "modules/sink/output_path.h"
 #include "pipeline/contract.h"
 #include "pipeline/node.h"
 #include "pipeline/registry.h"

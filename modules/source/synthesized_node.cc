@@ -5,6 +5,7 @@
 #include <string>
 #include <system_error>
 
+#include "base/file_util.h"
 #include "base/sequence.h"
 #include "base/status.h"
 #include "models/viseme/text_to_phones.h"
@@ -83,8 +84,7 @@ class SynthesizedNode final : public pipeline::Node {
       StatusOr<viseme::SpokenText> spoken = viseme::speak_text(*text_, so);
       if (!spoken.ok()) return spoken.status();
       if (wav_) {
-        std::error_code ec;
-        if (wav_->has_parent_path()) std::filesystem::create_directories(wav_->parent_path(), ec);
+        if (Status s = prepare_output(*wav_); !s.ok()) return s;
         if (Status s = viseme::write_wav(*wav_, spoken->samples, spoken->sample_rate); !s.ok()) {
           return s;
         }
