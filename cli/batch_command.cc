@@ -16,7 +16,6 @@
 #include "pipeline/batch/results.h"
 #include "pipeline/batch/runner.h"
 #include "pipeline/batch/shard.h"
-#include "pipeline/plugin.h"
 #include "pipeline/registry.h"
 
 namespace exvis::cli {
@@ -116,11 +115,8 @@ int run_batch_command(const BatchFlags& flags) {
   StatusOr<batch::Manifest> manifest = batch::load_manifest(flags.manifest);
   if (!manifest.ok()) return fail(manifest.status());
 
-  pipeline::Registry registry;
-  if (Status s = pipeline::add_linked_nodes(registry); !s.ok()) return fail(s);
-  for (const std::string& plugin : flags.plugins) {
-    if (Status s = pipeline::load_plugin(plugin, registry); !s.ok()) return fail(s);
-  }
+  StatusOr<pipeline::Registry> registry = make_registry(flags.plugins);
+  if (!registry.ok()) return fail(registry.status());
   const fs::path results_path = flags.results.empty() ? default_results(flags.manifest) : fs::path(flags.results);
   StatusOr<batch::ResultsLog> results = batch::ResultsLog::open(results_path);
   if (!results.ok()) return fail(results.status());
@@ -138,7 +134,7 @@ int run_batch_command(const BatchFlags& flags) {
   options.on_item = [&](const batch::ItemResult& r, const batch::BatchCounts& c) { progress.item(r, c); };
   std::cerr << "exvis batch: " << selected << " of " << manifest->items.size() << " items (shard "
             << shard->text() << (shard->source == "none" ? "" : ", from " + shard->source) << ")\n";
-  StatusOr<batch::BatchSummary> summary = batch::run_batch(*manifest, registry, options);
+  StatusOr<batch::BatchSummary> summary = batch::run_batch(*manifest, *registry, options);
   progress.finish();
   if (!summary.ok()) return fail(summary.status());
   const batch::BatchCounts& c = summary->counts;

@@ -1,7 +1,13 @@
 // The exvis subcommands: each adds itself to the app and sets the exit code when it runs.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <CLI/CLI.hpp>
+
+#include "base/status.h"
+#include "pipeline/registry.h"
 
 namespace exvis::cli {
 
@@ -21,5 +27,9 @@ void add_corpus_command(CLI::App& app, int& exit_code);
 void add_run_command(CLI::App& app, int& exit_code);
 void add_validate_command(CLI::App& app, int& exit_code);
 void add_nodes_command(CLI::App& app, int& exit_code);
+
+// Every node linked into exvis, then the nodes of the plugins named on the command line (a
+// graph file's own plugins are loaded with the graph). cli/pipeline_commands.cc.
+StatusOr<pipeline::Registry> make_registry(const std::vector<std::string>& plugins);
 
 }  // namespace exvis::cli

@@ -34,17 +34,6 @@ int fail(const Status& s) {
   return kExitFailure;
 }
 
-// Every node linked into exvis, then the nodes of the plugins named on the command line (the
-// graph file's own plugins are loaded by load_graph).
-StatusOr<pipeline::Registry> make_registry(const std::vector<std::string>& plugins) {
-  pipeline::Registry registry;
-  if (Status s = pipeline::add_linked_nodes(registry); !s.ok()) return s;
-  for (const std::string& plugin : plugins) {
-    if (Status s = pipeline::load_plugin(plugin, registry); !s.ok()) return s;
-  }
-  return registry;
-}
-
 void add_graph_options(CLI::App* cmd, GraphFlags& flags, bool with_set) {
   cmd->add_option("pipeline", flags.file,
                   "graph file (YAML: nodes with their params and inputs; relative paths in it "
@@ -179,6 +168,15 @@ void add_nodes_command(CLI::App& app, int& exit_code) {
       "  exvis nodes\n"
       "  exvis nodes transform.expression\n");
   cmd->callback([type, plugins, &exit_code] { exit_code = list_nodes(*type, *plugins); });
+}
+
+StatusOr<pipeline::Registry> make_registry(const std::vector<std::string>& plugins) {
+  pipeline::Registry registry;
+  if (Status s = pipeline::add_linked_nodes(registry); !s.ok()) return s;
+  for (const std::string& plugin : plugins) {
+    if (Status s = pipeline::load_plugin(plugin, registry); !s.ok()) return s;
+  }
+  return registry;
 }
 
 }  // namespace exvis::cli

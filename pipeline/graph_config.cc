@@ -307,6 +307,17 @@ StatusOr<GraphConfig> load_graph_config(const std::filesystem::path& file) {
   return parse_graph_config(*text, file);
 }
 
+void set_param(NodeConfig& node, ConfigParam param) {
+  auto it = std::find_if(node.params.begin(), node.params.end(),
+                         [&](const ConfigParam& p) { return p.name == param.name; });
+  if (it != node.params.end()) {
+    it->where = std::move(param.where);
+    it->value = std::move(param.value);
+  } else {
+    node.params.push_back(std::move(param));
+  }
+}
+
 Status apply_overrides(GraphConfig& config, const std::vector<std::string>& overrides) {
   ErrorList errors;
   for (const std::string& text : overrides) {
@@ -344,14 +355,7 @@ Status apply_overrides(GraphConfig& config, const std::vector<std::string>& over
         to_value(parsed, at, name, {}, [&](const YAML::Node&, const std::string& path) {
           return at + ": " + path;
         });
-    auto param = std::find_if(node->params.begin(), node->params.end(),
-                              [&](const ConfigParam& p) { return p.name == name; });
-    if (param != node->params.end()) {
-      param->where = at;
-      param->value = std::move(value);
-    } else {
-      node->params.push_back(ConfigParam{name, at, std::move(value)});
-    }
+    set_param(*node, ConfigParam{name, at, std::move(value)});
   }
   return errors.empty() ? ok_status() : errors.status();
 }

@@ -82,6 +82,9 @@ StatusOr<GraphConfig> load_graph_config(const std::filesystem::path& file);
 // The same from text; `file` names it in messages and anchors relative paths.
 StatusOr<GraphConfig> parse_graph_config(std::string_view text, const std::filesystem::path& file);
 
+// Sets a parameter of `node`: replaces the one of that name (value and where) or appends it.
+void set_param(NodeConfig& node, ConfigParam param);
+
 // Applies `node.param=value` overrides in order, each replacing or adding one parameter.
 // The value is YAML (a scalar or a flow list: 0.2, paper, [a, b]). Unknown parameters and bad
 // values are reported by graph validation, naming the override.

@@ -27,6 +27,7 @@ measure() {
   python3 - "$exvis" "$root/configs/batch_dub.yaml" "$1" <<'PY'
 import resource, subprocess, sys, time
 exvis, config, jobs = sys.argv[1:4]
+load = open("/proc/loadavg").read().split()[0]
 start = time.monotonic()
 with open("batch.log", "w") as log:
     rc = subprocess.call([exvis, "batch", "manifest.csv", "--config", config, "-j", jobs,
@@ -35,7 +36,6 @@ seconds = time.monotonic() - start
 if rc != 0:
     sys.exit(f"exvis batch failed ({rc}); see batch.log")
 usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-load = open("/proc/loadavg").read().split()[0]
 print(f"{seconds:.3f} {usage.ru_maxrss} {usage.ru_utime + usage.ru_stime:.3f} {load}")
 PY
   local done

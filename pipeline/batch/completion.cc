@@ -1,11 +1,7 @@
 // Completion records beside batch outputs, and the checksums they hold.
 #include "pipeline/batch/completion.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <fstream>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
@@ -46,9 +42,12 @@ StatusOr<std::string> input_checksum(const fs::path& input) {
 }
 
 StatusOr<CompletedFile> describe_file(const fs::path& path) {
-  StatusOr<std::string> bytes = read_file(path);
-  if (!bytes.ok()) return bytes.status();
-  return CompletedFile{path, bytes->size(), sha256_hex(*bytes)};
+  StatusOr<std::string> sha = sha256_file(path);  // streamed: outputs can be large
+  if (!sha.ok()) return sha.status();
+  std::error_code ec;
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) return io_error("cannot read the size of " + path.string() + ": " + ec.message());
+  return CompletedFile{path, bytes, *sha};
 }
 
 namespace {
@@ -77,31 +76,11 @@ Status write_completion(const fs::path& record, const Completion& completion) {
                         {"config_sha256", completion.config_sha256},
                         {"files", std::move(files)},
                         {"exvis_version", EXVIS_VERSION}};
-  // Written to a temporary and renamed, so that a kill leaves the old record or the new one,
-  // but not flushed to the disk (fsync): a record is trusted only after its files' checksums are
-  // checked, so losing it or its files in a power cut makes a rerun redo the item, never skip a
-  // damaged one; and a flush per item would serialise the workers on the file system's journal.
-  static std::atomic<unsigned long> counter{0};
-  fs::path temp = record;
-  temp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  const std::string text = doc.dump() + "\n";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      return io_error(record.string() + ": cannot write the completion record");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, record, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    return io_error(record.string() + ": cannot write the completion record: " + ec.message());
-  }
-  return ok_status();
+  // Atomic (a kill leaves the old record or the new one) but not flushed to the disk: a record
+  // is trusted only after its files' checksums are checked, so losing it or its files in a power
+  // cut makes a rerun redo the item, never skip a damaged one; and a flush per item would
+  // serialise the workers on the file system's journal.
+  return write_file_atomically(record, doc.dump() + "\n", Durability::kAtomicOnly);
 }
 
 std::string check_completion(const fs::path& record, const Completion& expected) {

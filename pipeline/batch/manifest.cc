@@ -226,10 +226,7 @@ StatusOr<Manifest> parse_jsonl_manifest(std::string_view text, const fs::path& f
     ++line;
     if (line == 1 && row.starts_with("\xEF\xBB\xBF")) row.remove_prefix(3);
     if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
-    if (row.find_first_not_of(" \t") == std::string_view::npos) {
-      if (end == text.size()) break;
-      continue;
-    }
+    if (row.find_first_not_of(" \t") == std::string_view::npos) continue;
     nlohmann::json object;
     try {
       object = nlohmann::json::parse(row);
@@ -312,7 +309,6 @@ StatusOr<Manifest> parse_jsonl_manifest(std::string_view text, const fs::path& f
       continue;
     }
     m.items.push_back(std::move(item));
-    if (end == text.size()) break;
   }
   if (errors.empty() && m.items.empty()) {
     return invalid_input(file.string() + ": empty manifest: expected one JSON object a line");

@@ -53,6 +53,13 @@ std::string list_ids(const std::vector<const NodeConfig*>& nodes) {
   return text;
 }
 
+// What the runner knows about one item before it runs.
+struct ItemPlan {
+  const ManifestItem* item = nullptr;
+  fs::path output;
+  std::vector<fs::path> stale;  // temporaries a killed run left of the output and its record
+};
+
 // transform.expression nodes run as batch.expression, over the shared bundles.
 void use_shared_bundles(GraphConfig& config) {
   for (NodeConfig& node : config.nodes) {
@@ -82,33 +89,34 @@ void set_param(GraphConfig& config, const ColumnTarget& target, const ManifestVa
   }
   for (NodeConfig& node : config.nodes) {
     if (node.id != target.node) continue;
-    auto param = std::find_if(node.params.begin(), node.params.end(),
-                              [&](const ConfigParam& p) { return p.name == target.param; });
-    if (param != node.params.end()) {
-      param->where = value.where;
-      param->value = std::move(v);
-    } else {
-      node.params.push_back(ConfigParam{target.param, value.where, std::move(v)});
-    }
+    pipeline::set_param(node, ConfigParam{target.param, value.where, std::move(v)});
     return;
   }
 }
 
 // A run killed while writing leaves its atomic writes' temporaries ("<name>.tmp.<pid>.<n>",
 // base/file_util.h) beside the output and its record; an item that is redone removes them.
-void remove_stale_temporaries(const fs::path& output) {
-  std::error_code ec;
-  const fs::path folder = output.has_parent_path() ? output.parent_path() : fs::path(".");
-  const std::string prefixes[] = {output.filename().string() + ".tmp.",
-                                  completion_path(output).filename().string() + ".tmp."};
-  std::vector<fs::path> stale;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    for (const std::string& prefix : prefixes) {
-      if (name.starts_with(prefix)) stale.push_back(entry.path());
+// Each output folder is listed once, before the run: for every plan, the temporaries of its
+// output and record.
+void find_stale_temporaries(std::vector<ItemPlan>& plans) {
+  std::map<fs::path, std::map<std::string, ItemPlan*>> by_folder;  // folder -> name -> plan
+  for (ItemPlan& plan : plans) {
+    const fs::path folder = plan.output.has_parent_path() ? plan.output.parent_path() : ".";
+    auto& names = by_folder[folder];
+    names[plan.output.filename().string()] = &plan;
+    names[completion_path(plan.output).filename().string()] = &plan;
+  }
+  for (const auto& [folder, names] : by_folder) {
+    std::error_code ec;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+      const std::string name = entry.path().filename().string();
+      const std::size_t tmp = name.rfind(".tmp.");
+      if (tmp == std::string::npos) continue;
+      if (auto it = names.find(name.substr(0, tmp)); it != names.end()) {
+        it->second->stale.push_back(entry.path());
+      }
     }
   }
-  for (const fs::path& p : stale) fs::remove(p, ec);
 }
 
 fs::path resolve(const fs::path& base_dir, const std::string& value) {
@@ -117,11 +125,6 @@ fs::path resolve(const fs::path& base_dir, const std::string& value) {
   return p.lexically_normal();
 }
 
-// What the runner knows about one item before it runs.
-struct ItemPlan {
-  const ManifestItem* item = nullptr;
-  fs::path output;
-};
 
 class Runner {
  public:
@@ -166,7 +169,10 @@ StatusOr<std::string> Runner::model_checksum(const fs::path& path) {
 }
 
 Status Runner::prepare() {
-  StatusOr<GraphConfig> config = pipeline::load_graph_config(options_.graph);
+  // One read of the graph file: what is parsed is what is hashed.
+  StatusOr<std::string> graph_text = read_file(options_.graph);
+  if (!graph_text.ok()) return graph_text.status();
+  StatusOr<GraphConfig> config = pipeline::parse_graph_config(*graph_text, options_.graph);
   if (!config.ok()) return config.status();
   base_ = *std::move(config);
   if (Status s = pipeline::apply_overrides(base_, options_.overrides); !s.ok()) return s;
@@ -194,8 +200,6 @@ Status Runner::prepare() {
   if (!targets.ok()) return targets.status();
   targets_ = *std::move(targets);
 
-  StatusOr<std::string> graph_text = read_file(options_.graph);
-  if (!graph_text.ok()) return graph_text.status();
   Sha256 hash;
   hash.update(*graph_text);
   for (const std::string& o : options_.overrides) {
@@ -220,9 +224,10 @@ Status Runner::prepare() {
       errors.add(output->where + ": '" + path.string() + "' is also the output of line " +
                  std::to_string(it->second));
     }
-    if (options_.shard.contains(i)) plans_.push_back(ItemPlan{&item, path});
+    if (options_.shard.contains(i)) plans_.push_back(ItemPlan{&item, path, {}});
   }
   if (!errors.empty()) return errors.status();
+  find_stale_temporaries(plans_);
   return ok_status();
 }
 
@@ -287,7 +292,7 @@ Status Runner::run_item_graph(const ItemPlan& plan, ItemResult& result) {
   // A record describes the last complete run only: remove it before redoing the item.
   std::error_code ec;
   fs::remove(record, ec);
-  remove_stale_temporaries(plan.output);
+  for (const fs::path& p : plan.stale) fs::remove(p, ec);
   StatusOr<pipeline::Outputs> outputs = pipeline::run_graph(*graph);
   if (!outputs.ok()) return outputs.status();
   bool wrote_output = false;
@@ -366,7 +371,6 @@ StatusOr<BatchSummary> Runner::run() {
   });
   BatchSummary summary;
   summary.counts = counts_;
-  summary.items = static_cast<int>(manifest_.items.size());
   summary.bundles_loaded = bundles_.loads();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

@@ -55,7 +55,6 @@ struct BatchOptions {
 
 struct BatchSummary {
   BatchCounts counts;
-  int items = 0;           // in the manifest
   int bundles_loaded = 0;  // bundle folders read from disk
   double seconds = 0;
 };
