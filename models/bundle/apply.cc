@@ -41,18 +41,20 @@ StatusOr<Sequence> apply_bundle(const Bundle& bundle, const std::filesystem::pat
   }
   const RigidReference& alignment = bundle.alignment;
   std::vector<formats::RigidTransform> back;
-  StatusOr<Frames> transformed = Frames();
-  if (alignment.empty()) {
-    transformed = expression::transform_frames(bundle.model, input.frames, options.mode,
-                                               options.reconstruction);
-  } else {
-    StatusOr<formats::RigidAlignment> aligned = fit_to_reference(alignment, input);
-    if (!aligned.ok()) return aligned.status();
-    back.reserve(aligned->transforms.size());
-    for (const formats::RigidTransform& t : aligned->transforms) back.push_back(formats::inverse_of(t));
-    transformed = expression::transform_frames(bundle.model, aligned->frames, options.mode,
-                                               options.reconstruction);
+  const Frames* posed = &input.frames;  // the frames in the bundle's pose
+  formats::RigidAlignment aligned;      // filled when the bundle has a reference pose
+  if (!alignment.empty()) {
+    StatusOr<formats::RigidAlignment> fit = fit_to_reference(alignment, input);
+    if (!fit.ok()) return fit.status();
+    aligned = *std::move(fit);
+    back.reserve(aligned.transforms.size());
+    for (const formats::RigidTransform& t : aligned.transforms) {
+      back.push_back(formats::inverse_of(t));
+    }
+    posed = &aligned.frames;
   }
+  StatusOr<Frames> transformed =
+      expression::transform_frames(bundle.model, *posed, options.mode, options.reconstruction);
   if (!transformed.ok()) return transformed.status().with_context("'" + input.name + "'");
 
   Sequence output;

@@ -3,9 +3,7 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <cstdio>
-#include <cstring>
 #include <tuple>
 #include <system_error>
 
@@ -23,28 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 using expression::ExpressionModel;
 
-// Shortest text that reads back to the same double, so a saved bundle transforms exactly as the
-// model in memory did.
-std::string exact(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
-
 void emit_numbers(YAML::Emitter& out, const Eigen::Ref<const Eigen::VectorXd>& v) {
   out << YAML::Flow << YAML::BeginSeq;
   for (Eigen::Index i = 0; i < v.size(); ++i) out << exact(v(i));
   out << YAML::EndSeq;
-}
-
-// Writes one array into `folder` and its entry (file, dtype, shape, sha256) into the emitter.
-npy::Array triangles_array(const Topology& topology) {
-  npy::Array a;
-  a.dtype = npy::DType::kInt32;
-  a.shape = {topology.triangles.rows(), 3};
-  a.data.resize(static_cast<size_t>(topology.triangles.size()) * 4);
-  std::memcpy(a.data.data(), topology.triangles.data(), a.data.size());
-  return a;
 }
 
 void emit_signature(YAML::Emitter& out, const expression::Signature& sig,
@@ -130,15 +110,6 @@ Status check_model(const ExpressionModel& m) {
   return ok_status();
 }
 
-// Writes the shape model's arrays into `out`'s open `arrays:` map.
-Status emit_shape_arrays(YAML::Emitter& out, const fs::path& folder, const shape::ShapeModel& s) {
-  if (Status st = emit_array(out, folder, "shape_mean", npy::from_vector(s.mean)); !st.ok()) return st;
-  if (Status st = emit_array(out, folder, "shape_components", npy::from_matrix(s.components)); !st.ok()) {
-    return st;
-  }
-  return emit_array(out, folder, "shape_explained_variance", npy::from_vector(s.explained_variance));
-}
-
 std::string shape_yaml(const fs::path& folder, const shape::ShapeModel& s, Status& status) {
   YAML::Emitter out;
   out << YAML::BeginMap;
@@ -185,24 +156,6 @@ Status load_signature(const yaml::MapReader& m, Eigen::Index k, expression::Sign
     *target = std::move(*v);
   }
   return ok_status();
-}
-
-StatusOr<shape::ShapeModel> load_shape(const ArrayReader& loader, const yaml::MapReader& arrays,
-                                       int64_t values, int64_t k, double total_variance) {
-  shape::ShapeModel s;
-  StatusOr<npy::Array> mean = loader.array(arrays, "shape_mean", npy::DType::kFloat32, {values});
-  if (!mean.ok()) return mean.status();
-  StatusOr<npy::Array> comps =
-      loader.array(arrays, "shape_components", npy::DType::kFloat32, {k, values});
-  if (!comps.ok()) return comps.status();
-  StatusOr<npy::Array> var =
-      loader.array(arrays, "shape_explained_variance", npy::DType::kFloat64, {k});
-  if (!var.ok()) return var.status();
-  s.mean = npy::to_matrix_f(*mean, "shape_mean")->col(0);
-  s.components = *npy::to_matrix_f(*comps, "shape_components");
-  s.explained_variance = npy::to_matrix(*var, "shape_explained_variance")->col(0);
-  s.total_variance = total_variance;
-  return s;
 }
 
 }  // namespace
@@ -427,24 +380,7 @@ StatusOr<Bundle> load_bundle(const fs::path& folder) {
     if (!scale.ok()) return scale.status();
     b.alignment.with_scale = *scale;
   }
-  if (arrays->has("triangles")) {
-    StatusOr<yaml::MapReader> entry = arrays->map("triangles");
-    StatusOr<std::vector<int64_t>> shape = entry.ok() ? entry->integers("shape")
-                                                      : StatusOr<std::vector<int64_t>>(entry.status());
-    if (!shape.ok()) return shape.status();
-    if (shape->size() != 2 || (*shape)[1] != 3) {
-      return invalid_input(entry->where("shape") + ": expected [F, 3]");
-    }
-    StatusOr<npy::Array> tri = loader.array(*arrays, "triangles", npy::DType::kInt32, {(*shape)[0], 3});
-    if (!tri.ok()) return tri.status();
-    b.topology.triangles.resize((*shape)[0], 3);
-    std::memcpy(b.topology.triangles.data(), tri->data.data(), tri->data.size());
-    if (b.topology.triangles.size() > 0 &&
-        (b.topology.triangles.minCoeff() < 0 || b.topology.triangles.maxCoeff() >= *values / 3)) {
-      return invalid_input(doc->file() + ": arrays.triangles: vertex index outside 0.." +
-                           std::to_string(*values / 3 - 1));
-    }
-  }
+  if (Status s = load_triangles(loader, *arrays, *values / 3, b.topology); !s.ok()) return s;
 
   StatusOr<yaml::MapReader> sigs = doc->map("signatures");
   if (!sigs.ok()) return sigs.status();

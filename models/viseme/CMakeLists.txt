@@ -2,7 +2,8 @@
 # neutral takes (targets, variability and fitted dominance coarticulation in shape-model space),
 # saved as a bundle; phones from text through libespeak-ng when it is installed.
 add_library(exvis_viseme STATIC phone_set.cc viseme_model.cc viseme_bundle.cc text_to_phones.cc)
-target_link_libraries(exvis_viseme PUBLIC exvis_shape exvis_ica exvis_base yaml-cpp TBB::tbb PRIVATE exvis_bundle)
+target_link_libraries(exvis_viseme PUBLIC exvis_shape exvis_ica exvis_base yaml-cpp TBB::tbb
+  PRIVATE exvis_bundle exvis_expression)
 target_compile_definitions(exvis_viseme PRIVATE
   EXVIS_VISEME_SOURCE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   EXVIS_VISEME_INSTALL_DATA="${CMAKE_INSTALL_FULL_DATADIR}/exvis/viseme")

@@ -96,6 +96,8 @@ StatusOr<Grouping> read_grouping(const fs::path& table, const std::string& colum
                            " tab-separated fields expected, found " +
                            std::to_string(fields.size()) + ": '" + lines[i] + "'");
     }
+    // An empty phone would normalise to silence and the row would vanish without a word.
+    if (fields[0].empty()) return invalid_input(where + ": empty phone, got '" + lines[i] + "'");
     const std::string phone = normalize_phone(fields[0]);
     const std::string& cls = fields[static_cast<size_t>(index)];
     if (cls.empty()) return invalid_input(where + ": empty class for phone '" + fields[0] + "'");

@@ -125,7 +125,6 @@ StatusOr<SpokenText> speak_text(const std::string& text, const SpeakOptions& opt
   const double end = static_cast<double>(out.samples.size()) / rate;
   for (size_t i = 0; i < capture.events.size(); ++i) {
     const Event& e = capture.events[i];
-    out.espeak_phonemes.push_back(e.phoneme);
     std::string phone;
     if (Status s = map_espeak_phoneme(e.phoneme, *table, table_path.string(), phone); !s.ok()) {
       return s;

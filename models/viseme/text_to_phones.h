@@ -30,7 +30,6 @@ struct SpokenText {
   Annotation phones;             // contiguous from 0 s to the end of the audio
   std::vector<int16_t> samples;  // mono PCM
   int sample_rate = 22050;       // Hz
-  std::vector<std::string> espeak_phonemes;  // the phonemes as espeak-ng named them, in order
 };
 
 // False when exvis was built without libespeak-ng.

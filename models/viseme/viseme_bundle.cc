@@ -1,30 +1,22 @@
 // Saving and loading viseme bundles (bundle.yaml + checksummed .npy arrays).
 #include "models/viseme/viseme_bundle.h"
 
-
-#include <charconv>
-#include <cstring>
-#include <sstream>
+#include <array>
 #include <system_error>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
 #include "base/file_util.h"
 #include "base/npy.h"
-#include "models/bundle/arrays.h"
-#include "base/sha256.h"
 #include "base/yaml_reader.h"
+#include "models/bundle/arrays.h"
 
 namespace exvis::viseme {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string exact(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
+using bundle::exact;
 
 RowMatrixXd class_matrix(const VisemeModel& m, Eigen::VectorXd VisemeClass::*field) {
   RowMatrixXd out(static_cast<Eigen::Index>(m.classes.size()), m.shape.size());
@@ -93,10 +85,8 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
     coart(j, 2) = m.coarticulation[j].plateau;
   }
   out << YAML::Key << "arrays" << YAML::Value << YAML::BeginMap;
+  if (Status s = bundle::emit_shape_arrays(out, temp, m.shape); !s.ok()) return fail(s);
   const std::vector<std::pair<std::string, npy::Array>> arrays = {
-      {"shape_mean", npy::from_vector(m.shape.mean)},
-      {"shape_components", npy::from_matrix(m.shape.components)},
-      {"shape_explained_variance", npy::from_vector(m.shape.explained_variance)},
       {"mixing", npy::from_matrix(RowMatrixXd(m.mixing))},
       {"unmixing", npy::from_matrix(RowMatrixXd(m.unmixing))},
       {"offset", npy::from_vector(m.offset)},
@@ -119,12 +109,8 @@ Status save_viseme_bundle(const VisemeModel& m, const fs::path& folder, bool ove
     }
   }
   if (!m.topology.empty()) {
-    npy::Array tri;
-    tri.dtype = npy::DType::kInt32;
-    tri.shape = {m.topology.triangles.rows(), 3};
-    tri.data.resize(static_cast<size_t>(m.topology.triangles.size()) * 4);
-    std::memcpy(tri.data.data(), m.topology.triangles.data(), tri.data.size());
-    if (Status s = bundle::emit_array(out, temp, "triangles", tri); !s.ok()) return fail(s);
+    Status s = bundle::emit_array(out, temp, "triangles", bundle::triangles_array(m.topology));
+    if (!s.ok()) return fail(s);
   }
   out << YAML::EndMap;
   out << YAML::Key << "shape_model" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
@@ -164,6 +150,13 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
     return invalid_input(doc->where("schema_version") + ": expected " +
                          std::to_string(kVisemeSchemaVersion) + ", got " + std::to_string(*version));
   }
+  // After the kind, so that an expression bundle is named as one rather than for its keys.
+  if (Status s = doc->check_keys({"schema_version", "kind", "basis", "grouping", "dimensions",
+                                  "classes", "phones", "backed_off", "arrays", "shape_model",
+                                  "training"});
+      !s.ok()) {
+    return s;
+  }
   VisemeModel m;
   StatusOr<std::string> basis = doc->string("basis");
   if (!basis.ok()) return basis.status();
@@ -176,8 +169,10 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
   if (!dims.ok()) return dims.status();
   StatusOr<int64_t> values = dims->integer("values");
   StatusOr<int64_t> k = dims->integer("components");
+  StatusOr<int64_t> declared_classes = dims->integer("classes");
   if (!values.ok()) return values.status();
   if (!k.ok()) return k.status();
+  if (!declared_classes.ok()) return declared_classes.status();
   StatusOr<std::vector<std::string>> labels = doc->strings("classes");
   if (!labels.ok()) return labels.status();
   const auto classes = static_cast<int64_t>(labels->size());
@@ -185,25 +180,20 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
     return invalid_input(doc->where("dimensions") +
                          ": expected values a multiple of 3, components >= 1 and classes");
   }
+  if (*declared_classes != classes) {
+    return invalid_input(dims->where("classes") + ": " + std::to_string(*declared_classes) +
+                         " classes, but the classes list has " + std::to_string(classes));
+  }
   StatusOr<yaml::MapReader> arrays = doc->map("arrays");
   if (!arrays.ok()) return arrays.status();
-  StatusOr<npy::Array> mean = load.array(*arrays, "shape_mean", npy::DType::kFloat32, {*values});
-  if (!mean.ok()) return mean.status();
-  StatusOr<npy::Array> comps =
-      load.array(*arrays, "shape_components", npy::DType::kFloat32, {*k, *values});
-  if (!comps.ok()) return comps.status();
-  StatusOr<RowMatrixXf> mean_m = npy::to_matrix_f(*mean, "shape_mean");
-  StatusOr<RowMatrixXf> comps_m = npy::to_matrix_f(*comps, "shape_components");
-  if (!mean_m.ok()) return mean_m.status();
-  if (!comps_m.ok()) return comps_m.status();
-  m.shape.mean = Eigen::Map<const Eigen::VectorXf>(mean_m->data(), mean_m->size());
-  m.shape.components = *comps_m;
-  StatusOr<Eigen::VectorXd> ev = load.vector(*arrays, "shape_explained_variance", *k);
-  if (!ev.ok()) return ev.status();
-  m.shape.explained_variance = *ev;
-  if (StatusOr<yaml::MapReader> sm = doc->map("shape_model"); sm.ok()) {
-    if (StatusOr<double> tv = sm->number("total_variance"); tv.ok()) m.shape.total_variance = *tv;
-  }
+  StatusOr<yaml::MapReader> shape_info = doc->map("shape_model");
+  if (!shape_info.ok()) return shape_info.status();
+  StatusOr<double> total_variance = shape_info->number("total_variance");
+  if (!total_variance.ok()) return total_variance.status();
+  StatusOr<shape::ShapeModel> shape =
+      bundle::load_shape(load, *arrays, *values, *k, *total_variance);
+  if (!shape.ok()) return shape.status();
+  m.shape = *std::move(shape);
   StatusOr<Eigen::MatrixXd> mixing = load.matrix(*arrays, "mixing", *k, *k);
   if (!mixing.ok()) return mixing.status();
   StatusOr<Eigen::MatrixXd> unmixing = load.matrix(*arrays, "unmixing", *k, *k);
@@ -237,13 +227,43 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
     m.closure.offset = *closure_offset;
     m.closure.gain = *closure_gain;
   }
+  if (Status s = bundle::load_triangles(load, *arrays, *values / 3, m.topology); !s.ok()) return s;
+  // The training record is optional, but a field that is there has to read as written.
   std::vector<int64_t> segments;
-  if (StatusOr<yaml::MapReader> tr = doc->map("training"); tr.ok()) {
-    if (auto t = tr->strings("takes"); t.ok()) m.training_takes = *t;
-    if (auto f = tr->integer("frames"); f.ok()) m.report.frames = *f;
-    if (auto s = tr->integers("segments"); s.ok()) segments = *s;
-    if (auto r = tr->number("rms_error"); r.ok()) m.report.rms_coefficient_error = *r;
-    if (auto r = tr->number("rms_baseline"); r.ok()) m.report.rms_baseline = *r;
+  if (doc->has("training")) {
+    StatusOr<yaml::MapReader> tr = doc->map("training");
+    if (!tr.ok()) return tr.status();
+    if (tr->has("takes")) {
+      StatusOr<std::vector<std::string>> takes = tr->strings("takes");
+      if (!takes.ok()) return takes.status();
+      m.training_takes = *std::move(takes);
+    }
+    if (tr->has("frames")) {
+      StatusOr<int64_t> frames = tr->integer("frames");
+      if (!frames.ok()) return frames.status();
+      if (*frames < 0) return invalid_input(tr->where("frames") + ": expected a count >= 0");
+      m.report.frames = *frames;
+    }
+    if (tr->has("segments")) {
+      StatusOr<std::vector<int64_t>> s = tr->integers("segments");
+      if (!s.ok()) return s.status();
+      if (static_cast<int64_t>(s->size()) != classes) {
+        return invalid_input(tr->where("segments") + ": " + std::to_string(s->size()) +
+                             " counts, expected " + std::to_string(classes) + " (one per class)");
+      }
+      for (int64_t n : *s) {
+        if (n < 0) return invalid_input(tr->where("segments") + ": expected counts >= 0");
+      }
+      segments = *std::move(s);
+    }
+    for (auto [key, target] :
+         {std::pair<const char*, double*>{"rms_error", &m.report.rms_coefficient_error},
+          {"rms_baseline", &m.report.rms_baseline}}) {
+      if (!tr->has(key)) continue;
+      StatusOr<double> r = tr->number(key);
+      if (!r.ok()) return r.status();
+      *target = *r;
+    }
     m.report.takes = static_cast<int>(m.training_takes.size());
   }
   std::map<std::string, int> index;
@@ -258,7 +278,7 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
       return invalid_input(doc->file() + ": arrays.dominance/width: class '" + vc.label +
                            "' has a value <= 0");
     }
-    if (c < static_cast<int64_t>(segments.size())) vc.segments = static_cast<int>(segments[c]);
+    if (!segments.empty()) vc.segments = static_cast<int>(segments[static_cast<size_t>(c)]);
     if (!index.emplace(vc.label, static_cast<int>(c)).second) {
       return invalid_input(doc->where("classes") + ": class '" + vc.label + "' is listed twice");
     }
@@ -269,58 +289,39 @@ StatusOr<VisemeModel> load_viseme_bundle(const fs::path& folder) {
   }
   StatusOr<yaml::MapReader> phones = doc->map("phones");
   if (!phones.ok()) return phones.status();
-  StatusOr<yaml::MapReader> backed = doc->map("backed_off");
-  try {
-    for (const auto& item : phones->node()) {
-      const std::string phone = item.first.as<std::string>();
+  for (const auto& item : phones->node()) {
+    if (!item.first.IsScalar()) {
+      return invalid_input(yaml::location(doc->file(), item.first) +
+                           ": phones: expected phone labels as keys");
+    }
+    const std::string phone = item.first.Scalar();
+    if (!item.second.IsScalar()) {
+      return invalid_input(phones->where(phone) + ": expected a class label");
+    }
+    const std::string& cls = item.second.Scalar();
+    auto it = index.find(cls);
+    if (it == index.end()) {
+      return invalid_input(phones->where(phone) + ": unknown class '" + cls + "'");
+    }
+    m.phone_class.emplace(normalize_phone(phone), it->second);
+  }
+  if (doc->has("backed_off")) {
+    StatusOr<yaml::MapReader> backed = doc->map("backed_off");
+    if (!backed.ok()) return backed.status();
+    for (const auto& item : backed->node()) {
+      if (!item.first.IsScalar()) {
+        return invalid_input(yaml::location(doc->file(), item.first) +
+                             ": backed_off: expected phone labels as keys");
+      }
+      const std::string phone = item.first.Scalar();
       if (!item.second.IsScalar()) {
-        return invalid_input(phones->where(phone) + ": expected a class label");
+        return invalid_input(backed->where(phone) + ": expected the phone it backs off to");
       }
-      const std::string cls = item.second.as<std::string>();
-      auto it = index.find(cls);
-      if (it == index.end()) {
-        return invalid_input(phones->where(phone) + ": unknown class '" + cls + "'");
-      }
-      m.phone_class.emplace(normalize_phone(phone), it->second);
+      m.backed_off.emplace(phone, item.second.Scalar());
     }
-    if (backed.ok()) {
-      for (const auto& item : backed->node()) {
-        m.backed_off.emplace(item.first.as<std::string>(), item.second.as<std::string>());
-      }
-    }
-  } catch (const YAML::Exception& e) {
-    return invalid_input(doc->file() + ": phones / backed_off: expected maps of phone labels (" +
-                         e.what() + ")");
   }
   m.phone_class.emplace(std::string(kSilence), index.at(std::string(kSilence)));
-  if (arrays->has("triangles")) {
-    StatusOr<yaml::MapReader> entry = arrays->map("triangles");
-    if (!entry.ok()) return entry.status();
-    StatusOr<std::vector<int64_t>> shape = entry->integers("shape");
-    if (!shape.ok()) return shape.status();
-    const int64_t rows = shape->empty() ? 0 : (*shape)[0];
-    StatusOr<npy::Array> tri = load.array(*arrays, "triangles", npy::DType::kInt32, {rows, 3});
-    if (!tri.ok()) return tri.status();
-    m.topology.triangles.resize(rows, 3);
-    std::memcpy(m.topology.triangles.data(), tri->data.data(), tri->data.size());
-    if (rows > 0 && (m.topology.triangles.minCoeff() < 0 ||
-                     m.topology.triangles.maxCoeff() >= *values / 3)) {
-      return invalid_input(doc->file() + ": arrays.triangles: vertex index out of range");
-    }
-  }
   return m;
-}
-
-std::string describe_viseme_model(const VisemeModel& m) {
-  std::ostringstream out;
-  out << "viseme model: " << m.classes.size() << " classes (" << m.grouping_name << "), "
-      << m.phone_class.size() << " phones (" << m.backed_off.size() << " backed off), "
-      << m.shape.size() << " " << m.basis << " components of " << m.shape.dims() / 3
-      << " points\n";
-  out << "trained on " << m.training_takes.size() << " takes, " << m.report.frames
-      << " frames; rms error " << m.report.rms_coefficient_error << " (mean face "
-      << m.report.rms_baseline << ")\n";
-  return out.str();
 }
 
 }  // namespace exvis::viseme

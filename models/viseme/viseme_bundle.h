@@ -35,7 +35,4 @@ Status save_viseme_bundle(const VisemeModel& model, const std::filesystem::path&
 // Messages start with the bundle.yaml path and name the key.
 StatusOr<VisemeModel> load_viseme_bundle(const std::filesystem::path& folder);
 
-// A few lines for people: basis, classes, coarticulation, training summary.
-std::string describe_viseme_model(const VisemeModel& model);
-
 }  // namespace exvis::viseme

@@ -1,6 +1,7 @@
 // Training, synthesis and evaluation of the viseme model (dominance coarticulation).
 #include "models/viseme/viseme_model.h"
 
+#include "models/expression/metrics.h"
 #include "models/ica/fastica.h"
 
 #include <Eigen/Cholesky>
@@ -33,11 +34,10 @@ std::string segment_where(const Annotation& phones, size_t i) {
          std::to_string(i) + " (" + seconds(s.start) + "-" + seconds(s.end) + " s)";
 }
 
-// Checks times and fills the gaps (from 0 s on) with silence. `lookup` gives the class of a
-// label, or -1; the silence class is `silence`.
-template <typename Lookup>
-StatusOr<std::vector<Placed>> place(const Annotation& phones, Lookup lookup, int silence,
-                                    UnknownPhone unknown, const std::string& known) {
+// Checks times and fills the gaps (from 0 s on) with silence; labels get their class from
+// `model`, the silence class is `silence`.
+StatusOr<std::vector<Placed>> place(const Annotation& phones, const VisemeModel& model,
+                                    int silence, UnknownPhone unknown) {
   const std::string name = phones.name.empty() ? std::string("phones") : phones.name;
   if (phones.segments.empty()) return invalid_input(name + ": no phone segments");
   std::vector<Placed> placed;
@@ -57,11 +57,11 @@ StatusOr<std::vector<Placed>> place(const Annotation& phones, Lookup lookup, int
     if (s.start > cursor + kSlack) {
       placed.push_back({silence, 0.5 * (cursor + s.start), 0.5 * (s.start - cursor)});
     }
-    int cls = lookup(s.label);
+    int cls = model.find_class(s.label);
     if (cls < 0) {
       if (unknown == UnknownPhone::kError) {
         return invalid_input(segment_where(phones, i) + ": unknown phone '" + s.label +
-                             "'; expected one of " + known);
+                             "'; expected one of " + model.known_phones());
       }
       cls = silence;
     }
@@ -348,10 +348,8 @@ StatusOr<VisemeModel> train_viseme_model(const std::vector<TrainingTake>& takes,
   std::vector<PreparedTake> prepared;
   Eigen::MatrixXd prior = Eigen::MatrixXd::Zero(classes, k);
   std::vector<std::vector<Eigen::VectorXd>> centres(classes);
-  auto lookup = [&](const std::string& label) { return model.find_class(label); };
   for (const TrainingTake& t : takes) {
-    StatusOr<std::vector<Placed>> segs =
-        place(*t.phones, lookup, silence, UnknownPhone::kError, model.known_phones());
+    StatusOr<std::vector<Placed>> segs = place(*t.phones, model, silence, UnknownPhone::kError);
     if (!segs.ok()) return segs.status();
     PreparedTake p;
     p.segs = *std::move(segs);
@@ -512,8 +510,7 @@ StatusOr<Eigen::MatrixXd> synthesize_coefficients(const VisemeModel& model, cons
   const int silence = model.find_class(kSilence);
   const int classes = static_cast<int>(model.classes.size());
   if (silence < 0 || classes == 0) return invalid_input("synthesis: the viseme model has no silence class");
-  auto lookup = [&](const std::string& label) { return model.find_class(label); };
-  StatusOr<std::vector<Placed>> segs = place(phones, lookup, silence, unknown, model.known_phones());
+  StatusOr<std::vector<Placed>> segs = place(phones, model, silence, unknown);
   if (!segs.ok()) return segs.status();
   const double duration = segs->back().centre + segs->back().half;
   const int frames = frames_for(duration, frame_rate);
@@ -575,18 +572,11 @@ SynthesisScore score_synthesis(const Frames& synthesized, const Sequence& real,
   s.mean_point_error = err / count;
   s.baseline_point_error = base / count;
   s.correlation = pearson(a, b);
-  s.mouth_correlation = std::numeric_limits<double>::quiet_NaN();
   if (mouth && mouth->upper >= 0 && mouth->lower >= 0 && mouth->upper < n && mouth->lower < n) {
-    auto opening = [&](const Frames& frames, int t) {
-      return static_cast<double>((frames.row(t).segment<3>(3 * mouth->upper) -
-                                  frames.row(t).segment<3>(3 * mouth->lower))
-                                     .norm());
-    };
-    Eigen::ArrayXd os(f), orl(f);
-    for (int t = 0; t < f; ++t) {
-      os(t) = opening(synthesized, t);
-      orl(t) = opening(real.frames, t);
-    }
+    const Eigen::ArrayXd os =
+        expression::point_distance(synthesized.topRows(f), mouth->upper, mouth->lower).array();
+    const Eigen::ArrayXd orl =
+        expression::point_distance(real.frames.topRows(f), mouth->upper, mouth->lower).array();
     s.mouth_correlation = pearson(os, orl);
     s.mean_opening = orl.mean();
     for (const Segment& seg : phones.segments) {

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
+
+#include <yaml-cpp/yaml.h>
 
 #include "base/file_util.h"
 #include "models/synthetic/corpus.h"
@@ -90,6 +93,53 @@ TEST(VisemeBundle, RefusesOtherKindsAndUnknownClasses) {
   ASSERT_FALSE(cls.ok());
   EXPECT_NE(cls.status().message().find("phones.aa: unknown class 'nosuch'"), std::string::npos)
       << cls.status().message();
+}
+
+// A bundle.yaml that is not as exvis writes it is refused, naming the key, never half read.
+TEST(VisemeBundle, RefusesMalformedFields) {
+  const Trained& t = trained();
+  testing::TempDir dir;
+  const auto folder = dir / "v.visemes";
+  ASSERT_TRUE(save_viseme_bundle(t.model, folder).ok());
+  const std::string yaml = *read_file(folder / "bundle.yaml");
+  auto load_edited = [&](const std::function<void(YAML::Node&)>& edit) {
+    YAML::Node doc = YAML::Load(yaml);
+    edit(doc);
+    YAML::Emitter out;
+    out << doc;
+    const std::string text = std::string(out.c_str()) + "\n";
+    EXPECT_TRUE(write_file_atomically(folder / "bundle.yaml", text).ok());
+    StatusOr<VisemeModel> m = load_viseme_bundle(folder);
+    return m.ok() ? std::string("loaded") : m.status().message();
+  };
+  const int classes = static_cast<int>(t.model.classes.size());
+  const std::vector<std::pair<std::function<void(YAML::Node&)>, std::string>> cases = {
+      {[](YAML::Node& d) { d["shape_model"].remove("total_variance"); },
+       "shape_model: missing key 'total_variance'"},
+      {[](YAML::Node& d) { d["shape_model"]["total_variance"] = "lots"; },
+       "shape_model.total_variance: expected a number"},
+      {[](YAML::Node& d) { d["training"]["frames"] = "many"; },
+       "training.frames: expected an integer"},
+      {[](YAML::Node& d) { d["training"]["rms_error"] = "small"; },
+       "training.rms_error: expected a number"},
+      {[](YAML::Node& d) {
+         YAML::Node shorter(YAML::NodeType::Sequence);
+         shorter.push_back(1);
+         d["training"]["segments"] = shorter;
+       },
+       "training.segments: 1 counts, expected " + std::to_string(classes) + " (one per class)"},
+      {[](YAML::Node& d) { d["backed_off"] = "th"; }, "backed_off: expected a map"},
+      {[](YAML::Node& d) { d["phone_classes"] = "aa"; }, "unknown key 'phone_classes'"},
+      {[&](YAML::Node& d) { d["dimensions"]["classes"] = classes + 1; },
+       "dimensions.classes: " + std::to_string(classes + 1) +
+           " classes, but the classes list has " + std::to_string(classes)},
+  };
+  for (const auto& [edit, expected] : cases) {
+    const std::string message = load_edited(edit);
+    EXPECT_NE(message.find(expected), std::string::npos) << expected << "\n" << message;
+    EXPECT_EQ(message.rfind((folder / "bundle.yaml").string(), 0), 0u) << message;
+  }
+  EXPECT_EQ(load_edited([](YAML::Node&) {}), "loaded");
 }
 
 }  // namespace

@@ -133,6 +133,12 @@ VisemeModel trained_model() {
   return *std::move(m);
 }
 
+// One training shared by the tests that only read the model; the determinism test trains its own.
+const VisemeModel& cached_model() {
+  static const VisemeModel m = trained_model();
+  return m;
+}
+
 TEST(VisemeModel, TrainingAndSynthesisAreDeterministic) {
   const NeutralCorpus& c = neutral_corpus();
   VisemeModel a = trained_model();
@@ -159,7 +165,7 @@ TEST(VisemeModel, TrainingAndSynthesisAreDeterministic) {
 }
 
 TEST(VisemeModel, UnknownPhonesAreAnErrorOrSilenceOnRequest) {
-  VisemeModel m = trained_model();
+  const VisemeModel& m = cached_model();
   Annotation phones{{{"sil", 0.0, 0.2}, {"b", 0.2, 0.3}, {"xx", 0.3, 0.45}, {"aa", 0.45, 0.6}},
                     "take.TextGrid"};
   StatusOr<Sequence> bad = synthesize(m, phones, 30.0);
@@ -177,7 +183,7 @@ TEST(VisemeModel, UnknownPhonesAreAnErrorOrSilenceOnRequest) {
 }
 
 TEST(VisemeModel, EmptyOrBrokenAnnotationIsAnError) {
-  VisemeModel m = trained_model();
+  const VisemeModel& m = cached_model();
   StatusOr<Sequence> empty = synthesize(m, Annotation{{}, "empty.lab"}, 30.0);
   ASSERT_FALSE(empty.ok());
   EXPECT_EQ(empty.status().message(), "empty.lab: no phone segments");
@@ -193,7 +199,7 @@ TEST(VisemeModel, EmptyOrBrokenAnnotationIsAnError) {
 }
 
 TEST(VisemeModel, BackoffGivesUntrainedPhonesAVisemeMate) {
-  VisemeModel m = trained_model();
+  const VisemeModel& m = cached_model();
   // "th", "y" and "zh" are in no built-in sentence; Neti et al. group them with trained phones.
   for (const char* phone : {"th", "y", "zh"}) {
     EXPECT_GE(m.find_class(phone), 0) << phone;
