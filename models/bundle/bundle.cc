@@ -1,8 +1,6 @@
 // Saving and loading expression bundles (bundle.yaml + .npy arrays).
 #include "models/bundle/bundle.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <tuple>
 #include <system_error>
@@ -122,12 +120,6 @@ std::string shape_yaml(const fs::path& folder, const shape::ShapeModel& s, Statu
   return std::string(out.c_str()) + "\n";
 }
 
-fs::path temporary_folder(const fs::path& folder) {
-  fs::path temp = folder;
-  temp += ".tmp." + std::to_string(::getpid());
-  return temp;
-}
-
 // ---------------------------------------------------------------- loading
 
 StatusOr<Eigen::VectorXd> vector_of(const yaml::MapReader& m, std::string_view key, Eigen::Index k) {
@@ -209,24 +201,21 @@ Status save_bundle(const Bundle& bundle, const fs::path& folder, const SaveOptio
     std::error_code e2;
     fs::create_directories(shared_abs, e2);
     Status shape_status;
-    const fs::path scratch = temporary_folder(shared_abs / "scratch");
-    fs::create_directories(scratch, e2);
-    const std::string text = shape_yaml(scratch, m.shape, shape_status);
-    if (!shape_status.ok()) {
-      fs::remove_all(scratch, e2);
-      return fail(shape_status);
-    }
+    // The arrays are written to a scratch folder (removed when it goes out of scope) and moved
+    // into the shared folder only when this bundle is the first to use it.
+    StatusOr<StagedFolder> scratch = StagedFolder::create(shared_abs / "scratch");
+    if (!scratch.ok()) return fail(scratch.status());
+    const std::string text = shape_yaml(scratch->path(), m.shape, shape_status);
+    if (!shape_status.ok()) return fail(shape_status);
     if (!fs::exists(shape_file, e2)) {
-      for (const auto& entry : fs::directory_iterator(scratch)) {
+      for (const auto& entry : fs::directory_iterator(scratch->path())) {
         fs::rename(entry.path(), shared_abs / entry.path().filename(), e2);
       }
       if (Status w = write_file_atomically(shape_file, text); !w.ok()) return fail(w);
     } else if (StatusOr<std::string> old = read_file(shape_file); !old.ok() || *old != text) {
-      fs::remove_all(scratch, e2);
       return fail(invalid_input("shared shape model '" + shape_file.string() +
                                 "' differs from this bundle's shape model"));
     }
-    fs::remove_all(scratch, e2);
     const fs::path relative = fs::relative(shared_abs, fs::absolute(folder));
     out << YAML::Key << "shared" << YAML::Value << relative.generic_string();
     out << YAML::Key << "sha256" << YAML::Value << sha256_hex(text);
