@@ -3,8 +3,10 @@
 // neutral take side by side (time-aligned, no audio), left/right randomised per viewer from a
 // seed; the viewer's answers are downloaded as JSON. `score` counts the real takes picked and
 // runs exact binomial tests against chance, one-sided (better than chance) and two-sided.
+#include <charconv>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -54,15 +56,23 @@ StatusOr<ViewerScore> score_file(const std::string& file) {
   s.file = file;
   s.viewer = j.contains("viewer") && j["viewer"].is_string() ? j["viewer"].get<std::string>() : "";
   // Files written by the test page carry its seed: the sides are checked against it.
+  // The page writes the seed as a string (a uint64 does not fit a JavaScript number); anything
+  // else is not its file and would leave the sides unchecked.
   std::optional<uint64_t> seed;
-  if (j.contains("seed") && j["seed"].is_string()) {
-    try {
-      seed = std::stoull(j["seed"].get<std::string>());
-    } catch (const std::exception&) {
-      return invalid_input(file + ": seed: expected a whole number, got \"" + j["seed"].get<std::string>() + "\"");
+  if (j.contains("seed")) {
+    if (!j["seed"].is_string()) return invalid_input(file + ": seed: expected a string");
+    const std::string& text = j["seed"].get_ref<const std::string&>();
+    uint64_t value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
+      return invalid_input(file + ": seed: expected a whole number, got \"" + text + "\"");
     }
+    seed = value;
   }
   const json& trials = j["trials"];
+  // Each pair is shown once per viewer: a second answer for it would be counted twice.
+  std::map<int64_t, size_t> trial_of_index;
+  std::map<std::string, size_t> trial_of_name;  // of the trials without an index
   for (size_t i = 0; i < trials.size(); ++i) {
     const json& t = trials[i];
     const std::string where = file + ": trials[" + std::to_string(i) + "]";
@@ -80,19 +90,44 @@ StatusOr<ViewerScore> score_file(const std::string& file) {
     StatusOr<std::string> choice = side("choice");
     if (!choice.ok()) return choice.status();
     const bool correct = *real == *choice;
-    if (seed && t.contains("pair") && t["pair"].is_number_integer() &&
-        web::real_side(*seed, s.viewer, t["pair"].get<int>()) != *real) {
-      return invalid_input(where + ".real_side: '" + *real + "' is not the side the test with seed " +
-                           std::to_string(*seed) + " showed viewer '" + s.viewer + "' for pair " +
-                           std::to_string(t["pair"].get<int>()));
+    std::optional<int64_t> pair_index;
+    if (t.contains("pair") && t["pair"].is_number_integer()) pair_index = t["pair"].get<int64_t>();
+    if (seed) {
+      // With a seed the side is checked per pair: an answer without its pair cannot be.
+      if (!pair_index) return invalid_input(where + ".pair: expected an integer");
+      if (*pair_index < 0 || *pair_index > std::numeric_limits<int>::max()) {
+        return invalid_input(where + ".pair: expected a pair index, got " +
+                             std::to_string(*pair_index));
+      }
+      if (web::real_side(*seed, s.viewer, static_cast<int>(*pair_index)) != *real) {
+        return invalid_input(where + ".real_side: '" + *real + "' is not the side the test with " +
+                             "seed " + std::to_string(*seed) + " showed viewer '" + s.viewer +
+                             "' for pair " + std::to_string(*pair_index));
+      }
     }
     if (t.contains("correct") && t["correct"].is_boolean() && t["correct"].get<bool>() != correct) {
       return invalid_input(where + ".correct: says " + (correct ? "false" : "true") + " but choice '" + *choice +
                            "' and real_side '" + *real + "' say otherwise");
     }
+    const std::string name =
+        t.contains("name") && t["name"].is_string() ? t["name"].get<std::string>() : "";
+    std::string pair = name;
+    if (pair.empty() && pair_index) pair = "pair " + std::to_string(*pair_index);
+    // A pair is the page's index when the trial has one (names need not be unique), else its name.
+    std::optional<size_t> earlier;
+    if (pair_index) {
+      const auto [it, fresh] = trial_of_index.emplace(*pair_index, i);
+      if (!fresh) earlier = it->second;
+    } else if (!name.empty()) {
+      const auto [it, fresh] = trial_of_name.emplace(name, i);
+      if (!fresh) earlier = it->second;
+    }
+    if (earlier) {
+      return invalid_input(file + ": trials[" + std::to_string(*earlier) + "] and trials[" +
+                           std::to_string(i) + "] both answer " +
+                           (pair_index ? "pair " + std::to_string(*pair_index) : "'" + name + "'"));
+    }
     s.correct += correct;
-    std::string pair = t.contains("name") && t["name"].is_string() ? t["name"].get<std::string>() : "";
-    if (pair.empty() && t.contains("pair") && t["pair"].is_number_integer()) pair = "pair " + std::to_string(t["pair"].get<int>());
     s.picks.emplace_back(pair.empty() ? "trial " + std::to_string(i) : pair, correct);
     ++s.trials;
   }
@@ -183,9 +218,7 @@ int run_make(const MakeFlags& flags) {
   in.expression = flags.expression;
   in.frame_rate = corpus->frame_rate;
   in.seed = flags.seed;
-  const Frames& first = *pairs.front().neutral;
-  // 68-landmark data in camera coordinates: the chin (8) has a larger y than the nose bridge (27).
-  in.y_down = corpus->points == 68 && first(0, 3 * 8 + 1) > first(0, 3 * 27 + 1);
+  in.y_down = report::landmarks_y_down(*pairs.front().neutral);
   for (const report::HeldOutTakes& t : *takes) in.pairs.push_back({t.name, &t.expressive, &t.transformed});
   if (Status s = web::write_abtest_page(flags.out, in); !s.ok()) return fail(s);
   std::cout << "wrote " << flags.out << ": " << in.pairs.size() << " pairs of '" << flags.expression

@@ -15,6 +15,7 @@
 #include "formats/openface_csv.h"
 #include "models/bundle/bundle.h"
 #include "models/expression/evaluation.h"
+#include "models/report/report_json.h"
 
 namespace exvis::cli {
 namespace {
@@ -172,46 +173,6 @@ int run_train(const std::string& manifest, const std::string& expression, const 
   return 0;
 }
 
-nlohmann::json evaluation_json(const expression::Evaluation& e) {
-  nlohmann::json j;
-  j["expression"] = e.expression;
-  for (const expression::ModeSummary& s : e.summary) {
-    nlohmann::json m;
-    m["mode"] = std::string(expression::transform_mode_name(s.mode));
-    m["w1_ratio"] = s.w1_ratio;
-    m["in_range"] = s.in_range;
-    m["in_range_neutral"] = s.in_range_neutral;
-    m["energy_error"] = s.energy_error;
-    m["energy_error_neutral"] = s.energy_error_neutral;
-    m["mouth_r"] = std::isnan(s.mouth_r) ? nlohmann::json() : nlohmann::json(s.mouth_r);
-    m["lip_corner_r"] = std::isnan(s.lip_corner_r) ? nlohmann::json() : nlohmann::json(s.lip_corner_r);
-    j["summary"].push_back(m);
-  }
-  for (const expression::FoldResult& f : e.folds) {
-    nlohmann::json fold;
-    fold["held_out"] = f.held_out;
-    fold["mode"] = std::string(expression::transform_mode_name(f.mode));
-    fold["components"] = f.components;
-    fold["w1_ratio"] = f.w1_ratio;
-    fold["in_range"] = f.in_range;
-    fold["in_range_neutral"] = f.in_range_neutral;
-    fold["energy_error"] = f.energy_error;
-    fold["energy_error_neutral"] = f.energy_error_neutral;
-    fold["mouth_r"] = std::isnan(f.mouth_r) ? nlohmann::json() : nlohmann::json(f.mouth_r);
-    fold["lip_corner_r"] = std::isnan(f.lip_corner_r) ? nlohmann::json() : nlohmann::json(f.lip_corner_r);
-    fold["flipped_components"] = f.flipped_components;
-    fold["flipped_by_construction"] = f.flipped_by_construction;
-    for (const expression::ComponentMetrics& c : f.per_component) {
-      fold["per_component"].push_back({{"in_range", c.in_range},
-                                       {"in_range_neutral", c.in_range_neutral},
-                                       {"w1", c.w1},
-                                       {"w1_neutral", c.w1_neutral}});
-    }
-    j["folds"].push_back(fold);
-  }
-  return j;
-}
-
 int run_eval(const std::string& manifest, const std::string& only, const std::string& json_out,
              const TrainingFlags& flags, const std::vector<std::string>& mode_names) {
   StatusOr<formats::Corpus> corpus =
@@ -242,7 +203,7 @@ int run_eval(const std::string& manifest, const std::string& only, const std::st
     StatusOr<expression::Evaluation> e = expression::leave_one_out(pairs, expression, options);
     if (!e.ok()) return fail(e.status().with_context(manifest + ": '" + expression + "'"));
     std::cout << expression::format_evaluation(*e) << "\n";
-    report["expressions"].push_back(evaluation_json(*e));
+    report["expressions"].push_back(report::evaluation_json(*e));
   }
   if (!json_out.empty()) {
     if (Status s = write_file_atomically(json_out, report.dump(2) + "\n"); !s.ok()) return fail(s);

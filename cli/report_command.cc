@@ -75,10 +75,10 @@ int run_report(const ReportFlags& flags) {
   if (ec) return fail(io_error("cannot create '" + flags.out + "': " + ec.message()));
   const fs::path dir(flags.out);
   if (Status s = write_file_atomically(dir / "report.json", json.dump(1) + "\n"); !s.ok()) return fail(s);
-  const std::string table = report::format_summary_table(reports);
+  const std::string& table = json["summary_table"].get_ref<const std::string&>();
   if (Status s = write_file_atomically(dir / "summary.md", table); !s.ok()) return fail(s);
   const std::string title = "exvis report: " + corpus->name;
-  if (Status s = web::write_report_page(dir / "index.html", title, json.dump()); !s.ok()) return fail(s);
+  if (Status s = web::write_report_page(dir / "index.html", title, json); !s.ok()) return fail(s);
   std::cout << table << "\nwrote " << (dir / "report.json").string() << ", " << (dir / "summary.md").string()
             << ", " << (dir / "index.html").string() << "\n";
   return 0;

@@ -155,14 +155,10 @@ main();
 }  // namespace
 
 Status write_report_page(const std::filesystem::path& file, const std::string& title,
-                         const std::string& report_json) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(report_json);
-  } catch (const nlohmann::json::exception& e) {
-    return invalid_input(file.string() + ": the report is not JSON: " + e.what());
-  }
-  if (!j.is_object() || !j.contains("expressions") || !j["expressions"].is_array() || j["expressions"].empty()) {
+                         const nlohmann::json& report_json) {
+  const nlohmann::json& j = report_json;
+  if (!j.is_object() || !j.contains("expressions") || !j["expressions"].is_array() ||
+      j["expressions"].empty()) {
     return invalid_input(file.string() + ": the report has no expressions");
   }
   Page page;

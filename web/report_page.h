@@ -6,19 +6,22 @@
 //
 // Example:
 //   nlohmann::json j = report::report_json("configs/ravdess_actor01.yaml", reports);
-//   Status s = web::write_report_page("out/index.html", "RAVDESS actor 01", j.dump());
+//   Status s = web::write_report_page("out/index.html", "RAVDESS actor 01", j);
 #pragma once
 
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "base/status.h"
 
 namespace exvis::web {
 
-// `report_json` is the text of report.json (models/report/report_json.h). Written atomically;
-// fails when the text is not such a report or the Chart.js asset is not installed.
+// `report_json` is report.json (models/report/report_json.h), taken as the caller built it so
+// that a large report is not written out and parsed back. Written atomically; fails when it is
+// not such a report or the Chart.js asset is not installed.
 Status write_report_page(const std::filesystem::path& file, const std::string& title,
-                         const std::string& report_json);
+                         const nlohmann::json& report_json);
 
 }  // namespace exvis::web

@@ -15,13 +15,6 @@ double relative_l1(const Eigen::VectorXd& a, const Eigen::VectorXd& reference) {
   return denom > 0.0 ? (a - reference).cwiseAbs().sum() / denom : 0.0;
 }
 
-std::string fixed(double v, int decimals = 2) {
-  if (std::isnan(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 std::string pad(std::string s, size_t width) {
   if (s.size() < width) s.insert(0, width - s.size(), ' ');
   return s;
@@ -29,9 +22,43 @@ std::string pad(std::string s, size_t width) {
 
 }  // namespace
 
+std::string format_fixed(double v, int decimals) {
+  if (std::isnan(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+StatusOr<HeldOutFold> held_out_fold(const std::vector<TrainingPair>& pairs, size_t held,
+                                    const std::string& expression, const TrainingOptions& options) {
+  if (held >= pairs.size()) {
+    return invalid_input("held-out pair " + std::to_string(held) + " is not one of the " +
+                         std::to_string(pairs.size()) + " pairs of '" + expression + "'");
+  }
+  std::vector<TrainingPair> train;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (i != held) train.push_back(pairs[i]);
+  }
+  const TrainingPair& test = pairs[held];
+  HeldOutFold fold;
+  fold.held = held;
+  fold.name = test.name.empty() ? "pair " + std::to_string(held) : test.name;
+  StatusOr<ExpressionModel> model =
+      train_expression_model(train, expression, options, nullptr, &fold.training);
+  if (!model.ok()) return model.status().with_context("fold without '" + fold.name + "'");
+  fold.model = std::move(*model);
+  fold.neutral = fold.model.shape.project(*test.neutral);
+  fold.expressive = fold.model.shape.project(*test.expressive);
+  StatusOr<dtw::DtwResult> path = align_to_neutral(fold.neutral, fold.expressive, options);
+  if (!path.ok()) return path.status().with_context("aligning held-out '" + fold.name + "'");
+  fold.path = std::move(path->path);
+  return fold;
+}
+
 StatusOr<Evaluation> leave_one_out(const std::vector<TrainingPair>& pairs,
                                    const std::string& expression,
-                                   const EvaluationOptions& options) {
+                                   const EvaluationOptions& options,
+                                   const FoldCallback& on_fold) {
   if (pairs.size() < 2) {
     return invalid_input("leave-one-out needs at least 2 pairs, got " + std::to_string(pairs.size()));
   }
@@ -48,30 +75,19 @@ StatusOr<Evaluation> leave_one_out(const std::vector<TrainingPair>& pairs,
   Evaluation evaluation;
   evaluation.expression = expression;
   for (size_t held = 0; held < pairs.size(); ++held) {
-    std::vector<TrainingPair> train;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      if (i != held) train.push_back(pairs[i]);
-    }
+    StatusOr<HeldOutFold> fold_data = held_out_fold(pairs, held, expression, options.training);
+    if (!fold_data.ok()) return fold_data.status();
+    const HeldOutFold& fd = *fold_data;
     const TrainingPair& test = pairs[held];
-    const std::string held_name = test.name.empty() ? "pair " + std::to_string(held) : test.name;
-    TrainingReport report;
-    StatusOr<ExpressionModel> model =
-        train_expression_model(train, expression, options.training, nullptr, &report);
-    if (!model.ok()) return model.status().with_context("fold without '" + held_name + "'");
-
-    const Eigen::MatrixXd bn = model->shape.project(*test.neutral);
-    const Eigen::MatrixXd be = model->shape.project(*test.expressive);
+    const std::string& held_name = fd.name;
+    const ExpressionModel& model = fd.model;
+    const TrainingReport& report = fd.training;
+    const Eigen::MatrixXd& bn = fd.neutral;
     // The held-out expressive take is aligned as training aligns its pairs, the same for every mode.
-    StatusOr<dtw::DtwResult> path =
-        options.training.dtw_remove_take_mean
-            ? dtw::dtw(bn.rowwise() - bn.colwise().mean(), be.rowwise() - be.colwise().mean(),
-                       options.training.dtw)
-            : dtw::dtw(bn, be, options.training.dtw);
-    if (!path.ok()) return path.status().with_context("aligning held-out '" + held_name + "'");
     const Eigen::MatrixXd be_aligned =
-        dtw::warp_to_reference(path->path, be, static_cast<int>(bn.rows()));
-    const Eigen::MatrixXd sn = model->sources(bn);
-    StatusOr<Signature> expressive_sig = signature(model->sources(be_aligned));
+        dtw::warp_to_reference(fd.path, fd.expressive, static_cast<int>(bn.rows()));
+    const Eigen::MatrixXd sn = model.sources(bn);
+    StatusOr<Signature> expressive_sig = signature(model.sources(be_aligned));
     StatusOr<Signature> neutral_sig = signature(sn);
     if (!expressive_sig.ok()) return expressive_sig.status().with_context(held_name);
     if (!neutral_sig.ok()) return neutral_sig.status().with_context(held_name);
@@ -86,8 +102,8 @@ StatusOr<Evaluation> leave_one_out(const std::vector<TrainingPair>& pairs,
                                       options.lip_corner_points->second);
     }
     for (TransformMode mode : options.modes) {
-      const Eigen::MatrixXd u = transform_sources(*model, sn, mode);
-      const Eigen::MatrixXd b_out = model->coefficients(u);
+      const Eigen::MatrixXd u = transform_sources(model, sn, mode);
+      const Eigen::MatrixXd b_out = model.coefficients(u);
       FoldResult fold;
       fold.held_out = held_name;
       fold.mode = mode;
@@ -115,9 +131,9 @@ StatusOr<Evaluation> leave_one_out(const std::vector<TrainingPair>& pairs,
       fold.mouth_r = nan;
       fold.lip_corner_r = nan;
       if (options.mouth_points || options.lip_corner_points) {
-        Frames x_out = model->shape.reconstruct(b_out);
+        Frames x_out = model.shape.reconstruct(b_out);
         if (options.reconstruction == Reconstruction::kResidual) {
-          x_out -= model->shape.reconstruct(bn);  // x_in + P (b_out - b_in)
+          x_out -= model.shape.reconstruct(bn);  // x_in + P (b_out - b_in)
           x_out += *test.neutral;
         }
         if (options.mouth_points) {
@@ -132,6 +148,9 @@ StatusOr<Evaluation> leave_one_out(const std::vector<TrainingPair>& pairs,
         }
       }
       evaluation.folds.push_back(std::move(fold));
+    }
+    if (on_fold) {
+      if (Status s = on_fold(fd); !s.ok()) return s;
     }
   }
   for (TransformMode mode : options.modes) {
@@ -171,9 +190,9 @@ std::string format_evaluation(const Evaluation& e) {
     name.resize(28, ' ');
     std::string m(mode);
     m.resize(9, ' ');
-    out += "  " + m + " " + name + pad(fixed(w1), 10) + pad(fixed(in), 10) + " (" + fixed(in_n) +
-           ")" + pad(fixed(ee), 13) + " (" + fixed(ee_n) + ")" + pad(fixed(mr), 9) +
-           pad(fixed(cr), 10) + "\n";
+    out += "  " + m + " " + name + pad(format_fixed(w1), 10) + pad(format_fixed(in), 10) + " (" +
+           format_fixed(in_n) + ")" + pad(format_fixed(ee), 13) + " (" + format_fixed(ee_n) + ")" +
+           pad(format_fixed(mr), 9) + pad(format_fixed(cr), 10) + "\n";
   };
   for (const FoldResult& f : e.folds) {
     row(transform_mode_name(f.mode), f.held_out, f.w1_ratio, f.in_range, f.in_range_neutral,

@@ -6,6 +6,7 @@
 // untransformed neutral as the baseline.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -64,12 +65,36 @@ struct Evaluation {
   std::vector<ModeSummary> summary;  // means over folds, one per mode
 };
 
+// One fold of the leave-one-out: a model trained on every pair but `held`, and the held-out pair
+// in that model's shape space with its expressive take aligned to the neutral (align_to_neutral).
+struct HeldOutFold {
+  size_t held = 0;
+  std::string name;             // the pair's name, or "pair <held>" when it has none
+  ExpressionModel model;
+  TrainingReport training;
+  Eigen::MatrixXd neutral;      // T_n x k, coefficients of the held-out neutral take
+  Eigen::MatrixXd expressive;   // T_e x k, of its expressive take
+  dtw::Path path;               // expressive onto the neutral's time line
+};
+// Errors say which fold ("fold without 'name'", "aligning held-out 'name'").
+StatusOr<HeldOutFold> held_out_fold(const std::vector<TrainingPair>& pairs, size_t held,
+                                    const std::string& expression, const TrainingOptions& options);
+
+// Called with each fold after its metrics, held-out pair by pair, so that measures beyond the
+// evaluation's reuse the fold's model instead of training it again; an error ends the evaluation.
+using FoldCallback = std::function<Status(const HeldOutFold& fold)>;
+
 // Needs at least 2 pairs (3 or more to be meaningful: each fold trains on n - 1).
 StatusOr<Evaluation> leave_one_out(const std::vector<TrainingPair>& pairs,
                                    const std::string& expression,
-                                   const EvaluationOptions& options);
+                                   const EvaluationOptions& options,
+                                   const FoldCallback& on_fold = nullptr);
 
 // A fixed-width table of the summary and the folds, for terminals and notes.
 std::string format_evaluation(const Evaluation& evaluation);
+
+// `v` with `decimals` decimals, "-" for NaN (a speech measure without speech points): the
+// numbers of exvis's text tables.
+std::string format_fixed(double v, int decimals = 2);
 
 }  // namespace exvis::expression

@@ -142,6 +142,15 @@ Eigen::MatrixXd ExpressionModel::coefficients(const Eigen::Ref<const Eigen::Matr
   return (s * mixing.transpose()).rowwise() + origin.transpose();
 }
 
+StatusOr<dtw::DtwResult> align_to_neutral(const Eigen::MatrixXd& neutral,
+                                          const Eigen::MatrixXd& expressive,
+                                          const TrainingOptions& options) {
+  if (options.dtw_remove_take_mean) {
+    return dtw::dtw(without_take_mean(neutral), without_take_mean(expressive), options.dtw);
+  }
+  return dtw::dtw(neutral, expressive, options.dtw);
+}
+
 StatusOr<ExpressionModel> train_expression_model(const std::vector<TrainingPair>& pairs,
                                                  const std::string& expression,
                                                  const TrainingOptions& options,
@@ -183,9 +192,7 @@ StatusOr<ExpressionModel> train_expression_model(const std::vector<TrainingPair>
   for (const TrainingPair& p : pairs) {
     Eigen::MatrixXd bn = model.shape.project(*p.neutral);
     Eigen::MatrixXd be = model.shape.project(*p.expressive);
-    StatusOr<dtw::DtwResult> path =
-        options.dtw_remove_take_mean ? dtw::dtw(without_take_mean(bn), without_take_mean(be), options.dtw)
-                                     : dtw::dtw(bn, be, options.dtw);
+    StatusOr<dtw::DtwResult> path = align_to_neutral(bn, be, options);
     if (!path.ok()) return path.status().with_context("aligning pair '" + p.name + "'");
     rep.dtw_costs.push_back(path->cost / static_cast<double>(path->path.size()));
     expressive_b.push_back(dtw::warp_to_reference(path->path, be, static_cast<int>(bn.rows())));

@@ -127,6 +127,14 @@ StatusOr<ExpressionModel> train_expression_model(const std::vector<TrainingPair>
                                                  const shape::ShapeModel* shared_shape = nullptr,
                                                  TrainingReport* report = nullptr);
 
+// The warping path of an expressive take onto its neutral's time line, both as coefficients of
+// one shape model (T_n x k, T_e x k), aligned as train_expression_model aligns its pairs (without
+// each take's own mean when options.dtw_remove_take_mean). Whatever compares a transform with a
+// real expressive take aligns the take with this, so that it sees the alignment training saw.
+StatusOr<dtw::DtwResult> align_to_neutral(const Eigen::MatrixXd& neutral,
+                                          const Eigen::MatrixXd& expressive,
+                                          const TrainingOptions& options);
+
 // The transform in IC space: sources of a novel neutral utterance (T x k) -> new sources.
 Eigen::MatrixXd transform_sources(const ExpressionModel& model,
                                   const Eigen::Ref<const Eigen::MatrixXd>& sources,

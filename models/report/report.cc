@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "formats/openface_csv.h"
 #include "models/dtw/dtw.h"
 #include "models/expression/metrics.h"
 
 namespace exvis::report {
 namespace {
 
+using expression::format_fixed;
 using expression::TransformMode;
 
 std::string upper_phone(const std::string& label) {
@@ -43,13 +45,6 @@ std::vector<Eigen::MatrixXd> front_view(const Frames& frames, const std::vector<
     out.push_back(std::move(xy));
   }
   return out;
-}
-
-std::string fixed(double v, int decimals = 2) {
-  if (std::isnan(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
 }
 
 std::string pvalue(double p) {
@@ -110,17 +105,20 @@ StatusOr<ExpressionReport> make_expression_report(const std::vector<ReportPair>&
     return invalid_input("figure pair " + std::to_string(options.figure_pair) + " is not one of the " +
                          std::to_string(n) + " pairs of '" + expression + "'");
   }
+  const std::vector<TransformMode>& modes = options.evaluation.modes;
+  // Without modes leave_one_out says so; a figure mode that is not evaluated is refused before
+  // any fold is trained.
+  if (!modes.empty() && std::find(modes.begin(), modes.end(), options.figure_mode) == modes.end()) {
+    return invalid_input("figure mode '" +
+                         std::string(expression::transform_mode_name(options.figure_mode)) +
+                         "' is not among the evaluated modes");
+  }
   std::vector<expression::TrainingPair> training;
   for (const ReportPair& p : pairs) training.push_back({p.neutral, p.expressive, p.name});
 
   ExpressionReport report;
   report.expression = expression;
   report.pairs = n;
-  StatusOr<expression::Evaluation> evaluation =
-      expression::leave_one_out(training, expression, options.evaluation);
-  if (!evaluation.ok()) return evaluation.status();
-  report.evaluation = std::move(*evaluation);
-  const std::vector<TransformMode>& modes = options.evaluation.modes;
   const expression::TrainingOptions& topt = options.evaluation.training;
 
   // The reference model: one IC space for the per-utterance statistics, and fig. 1.
@@ -137,32 +135,22 @@ StatusOr<ExpressionReport> make_expression_report(const std::vector<ReportPair>&
   report.pair_metrics.resize(static_cast<size_t>(n) * modes.size());
   const auto& mouth = options.evaluation.mouth_points;
 
-  for (int held = 0; held < n; ++held) {
-    const ReportPair& test = pairs[static_cast<size_t>(held)];
-    const std::string held_name = test.name.empty() ? "pair " + std::to_string(held) : test.name;
-    std::vector<expression::TrainingPair> train;
-    for (int i = 0; i < n; ++i) {
-      if (i != held) train.push_back(training[static_cast<size_t>(i)]);
-    }
-    StatusOr<expression::ExpressionModel> model = expression::train_expression_model(train, expression, topt);
-    if (!model.ok()) return model.status().with_context("fold without '" + held_name + "'");
+  // The report's measures of each fold, on the model and alignment leave_one_out made for it.
+  auto measure_fold = [&](const expression::HeldOutFold& fold) -> Status {
+    const int held = static_cast<int>(fold.held);
+    const ReportPair& test = pairs[fold.held];
+    const std::string& held_name = fold.name;
+    const expression::ExpressionModel& model = fold.model;
     // The held-out expressive take on the neutral's time line, aligned as leave_one_out aligns it.
-    const Eigen::MatrixXd bn = model->shape.project(*test.neutral);
-    const Eigen::MatrixXd be = model->shape.project(*test.expressive);
-    StatusOr<dtw::DtwResult> path =
-        topt.dtw_remove_take_mean
-            ? dtw::dtw(bn.rowwise() - bn.colwise().mean(), be.rowwise() - be.colwise().mean(), topt.dtw)
-            : dtw::dtw(bn, be, topt.dtw);
-    if (!path.ok()) return path.status().with_context("aligning held-out '" + held_name + "'");
-    const int frames = static_cast<int>(bn.rows());
-    const Frames aligned = dtw::warp_to_reference(path->path, *test.expressive, frames);
+    const int frames = static_cast<int>(fold.neutral.rows());
+    const Frames aligned = dtw::warp_to_reference(fold.path, *test.expressive, frames);
     neutral_features.row(held) = ic_statistics(*reference, *test.neutral).transpose();
     expressive_features.row(held) = ic_statistics(*reference, aligned).transpose();
     Eigen::VectorXd mouth_neutral;
     if (mouth) mouth_neutral = expression::point_distance(*test.neutral, mouth->first, mouth->second);
 
     for (size_t m = 0; m < modes.size(); ++m) {
-      StatusOr<Frames> out = expression::transform_frames(*model, *test.neutral, modes[m],
+      StatusOr<Frames> out = expression::transform_frames(model, *test.neutral, modes[m],
                                                           options.evaluation.reconstruction);
       if (!out.ok()) return out.status().with_context("transforming held-out '" + held_name + "'");
       PairModeMetrics& pm = report.pair_metrics[static_cast<size_t>(held) * modes.size() + m];
@@ -183,28 +171,28 @@ StatusOr<ExpressionReport> make_expression_report(const std::vector<ReportPair>&
         fig.pair = held_name;
         fig.mode = modes[m];
         fig.frame_rate = options.frame_rate;
-        fig.ic_neutral = model->sources(bn);
-        fig.ic_expressive = model->sources(dtw::warp_to_reference(path->path, be, frames));
-        fig.ic_transformed = model->sources(model->shape.project(*out));
+        fig.ic_neutral = model.sources(fold.neutral);
+        fig.ic_expressive =
+            model.sources(dtw::warp_to_reference(fold.path, fold.expressive, frames));
+        fig.ic_transformed = model.sources(model.shape.project(*out));
         fig.frames = {frames / 4, frames / 2, (3 * frames) / 4};
         const int points = static_cast<int>(test.neutral->cols() / 3);
         const int max_points = std::max(1, options.figure_max_points);
         const int stride = std::max(1, (points + max_points - 1) / max_points);
         fig.points.clear();
         for (int p = 0; p < points; p += stride) fig.points.push_back(p);
-        // 68-landmark data (OpenFace camera coordinates): the chin (8) below the nose bridge
-        // (27) with a larger y means y grows downwards.
-        fig.y_down = points == 68 && (*test.neutral)(0, 3 * 8 + 1) > (*test.neutral)(0, 3 * 27 + 1);
+        fig.y_down = landmarks_y_down(*test.neutral);
         fig.front_neutral = front_view(*test.neutral, fig.frames, fig.points);
         fig.front_transformed = front_view(*out, fig.frames, fig.points);
         fig.front_expressive = front_view(aligned, fig.frames, fig.points);
       }
     }
-  }
-  if (report.figures.pair.empty()) {
-    return invalid_input("figure mode '" + std::string(expression::transform_mode_name(options.figure_mode)) +
-                         "' is not among the evaluated modes");
-  }
+    return ok_status();
+  };
+  StatusOr<expression::Evaluation> evaluation =
+      expression::leave_one_out(training, expression, options.evaluation, measure_fold);
+  if (!evaluation.ok()) return evaluation.status();
+  report.evaluation = std::move(*evaluation);
 
   // (b) neutral vs expressive, trained on the real takes of the other pairs.
   std::vector<int> labels_b;
@@ -275,31 +263,35 @@ StatusOr<std::vector<HeldOutTakes>> held_out_takes(const std::vector<ReportPair>
                                                    const std::string& expression,
                                                    const expression::TrainingOptions& training,
                                                    TransformMode mode, expression::Reconstruction reconstruction) {
-  const int n = static_cast<int>(pairs.size());
-  if (n < 2) return invalid_input("held-out takes of '" + expression + "' need at least 2 pairs, got " + std::to_string(n));
+  if (pairs.size() < 2) {
+    return invalid_input("held-out takes of '" + expression + "' need at least 2 pairs, got " +
+                         std::to_string(pairs.size()));
+  }
+  std::vector<expression::TrainingPair> training_pairs;
+  for (const ReportPair& p : pairs) training_pairs.push_back({p.neutral, p.expressive, p.name});
   std::vector<HeldOutTakes> out;
-  for (int held = 0; held < n; ++held) {
-    const ReportPair& test = pairs[static_cast<size_t>(held)];
-    const std::string held_name = test.name.empty() ? "pair " + std::to_string(held) : test.name;
-    std::vector<expression::TrainingPair> train;
-    for (int i = 0; i < n; ++i) {
-      if (i != held) train.push_back({pairs[static_cast<size_t>(i)].neutral, pairs[static_cast<size_t>(i)].expressive, pairs[static_cast<size_t>(i)].name});
+  for (size_t held = 0; held < pairs.size(); ++held) {
+    StatusOr<expression::HeldOutFold> fold =
+        expression::held_out_fold(training_pairs, held, expression, training);
+    if (!fold.ok()) return fold.status();
+    const Frames& neutral = *pairs[held].neutral;
+    StatusOr<Frames> transformed =
+        expression::transform_frames(fold->model, neutral, mode, reconstruction);
+    if (!transformed.ok()) {
+      return transformed.status().with_context("transforming held-out '" + fold->name + "'");
     }
-    StatusOr<expression::ExpressionModel> model = expression::train_expression_model(train, expression, training);
-    if (!model.ok()) return model.status().with_context("fold without '" + held_name + "'");
-    const Eigen::MatrixXd bn = model->shape.project(*test.neutral);
-    const Eigen::MatrixXd be = model->shape.project(*test.expressive);
-    StatusOr<dtw::DtwResult> path =
-        training.dtw_remove_take_mean
-            ? dtw::dtw(bn.rowwise() - bn.colwise().mean(), be.rowwise() - be.colwise().mean(), training.dtw)
-            : dtw::dtw(bn, be, training.dtw);
-    if (!path.ok()) return path.status().with_context("aligning held-out '" + held_name + "'");
-    StatusOr<Frames> transformed = expression::transform_frames(*model, *test.neutral, mode, reconstruction);
-    if (!transformed.ok()) return transformed.status().with_context("transforming held-out '" + held_name + "'");
-    out.push_back({held_name, std::move(*transformed),
-                   dtw::warp_to_reference(path->path, *test.expressive, static_cast<int>(bn.rows()))});
+    const int frames = static_cast<int>(neutral.rows());
+    out.push_back({fold->name, std::move(*transformed),
+                   dtw::warp_to_reference(fold->path, *pairs[held].expressive, frames)});
   }
   return out;
+}
+
+bool landmarks_y_down(const Frames& frames) {
+  // OpenFace's 68 landmarks: the chin (8) below the nose bridge (27) has the larger y when y
+  // grows downwards, as in its camera coordinates.
+  if (frames.cols() != 3 * formats::kOpenFaceLandmarks || frames.rows() == 0) return false;
+  return frames(0, 3 * 8 + 1) > frames(0, 3 * 27 + 1);
 }
 
 std::string format_summary_table(const std::vector<ExpressionReport>& reports) {
@@ -314,10 +306,11 @@ std::string format_summary_table(const std::vector<ExpressionReport>& reports) {
       const std::string closures =
           m.closures > 0 ? std::to_string(m.closures_kept) + "/" + std::to_string(m.closures) : "-";
       out += "| " + r.expression + " | " + std::string(expression::transform_mode_name(m.mode)) + " | " +
-             fixed(s.w1_ratio) + " | " + fixed(s.in_range) + " (" + fixed(s.in_range_neutral) + ") | " +
-             fixed(s.energy_error) + " (" + fixed(s.energy_error_neutral) + ") | " + fixed(s.mouth_r) +
-             " | " + fixed(s.lip_corner_r) + " | " + fixed(m.vertex_rmse) + " (" +
-             fixed(m.vertex_rmse_neutral) + ") | " + closures + " | " +
+             format_fixed(s.w1_ratio) + " | " + format_fixed(s.in_range) + " (" +
+             format_fixed(s.in_range_neutral) + ") | " + format_fixed(s.energy_error) + " (" +
+             format_fixed(s.energy_error_neutral) + ") | " + format_fixed(s.mouth_r) + " | " +
+             format_fixed(s.lip_corner_r) + " | " + format_fixed(m.vertex_rmse) + " (" +
+             format_fixed(m.vertex_rmse_neutral) + ") | " + closures + " | " +
              std::to_string(m.real_vs_transformed.correct) + "/" + std::to_string(m.real_vs_transformed.trials) +
              " (" + pvalue(m.real_vs_transformed.test.p_two_sided) + ") | " +
              std::to_string(m.forced_choice.correct) + "/" + std::to_string(m.forced_choice.trials) + " (" +

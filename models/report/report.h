@@ -146,6 +146,11 @@ StatusOr<std::vector<HeldOutTakes>> held_out_takes(
     const expression::TrainingOptions& training, expression::TransformMode mode,
     expression::Reconstruction reconstruction = expression::Reconstruction::kResidual);
 
+// Whether the frames are 68-landmark data (OpenFace camera coordinates) whose y grows
+// downwards, judged on the first frame; false for other point sets. Pages flip such faces to
+// draw them upright.
+bool landmarks_y_down(const Frames& frames);
+
 // A Markdown table of every expression and mode: the summary of the closing note.
 std::string format_summary_table(const std::vector<ExpressionReport>& reports);
 

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 
 #include "formats/corpus.h"
+#include "formats/text_scan.h"
 #include "models/synthetic/corpus.h"
 
 namespace exvis::report {
@@ -64,6 +66,25 @@ StatusOr<ReportCorpus> load_report_corpus(const std::string& spec, const std::op
     StatusOr<formats::Corpus> corpus = formats::load_corpus(spec, options);
     if (!corpus.ok()) return corpus.status();
     out.topology = corpus->topology;
+    // The report turns annotation times into frames, and pages play every take, at one rate.
+    // Rates measured from OpenFace timestamps (written to the millisecond) differ by a few parts
+    // in 10^4 between takes of a few seconds (RAVDESS actor 01: 29.966 to 29.973 fps); a take
+    // captured at another rate differs by far more than 1 %.
+    constexpr double kRateTolerance = 0.01;
+    if (!corpus->pairs.empty()) {
+      const double first = corpus->pairs.front().neutral.sequence.frame_rate;
+      for (const formats::CorpusPair& p : corpus->pairs) {
+        for (const auto* take : {&p.neutral, &p.expressive}) {
+          const double rate = take->sequence.frame_rate;
+          if (!(std::abs(rate - first) <= kRateTolerance * first)) {
+            const char* which = take == &p.neutral ? "neutral" : "expressive";
+            return invalid_input(spec + ": pair '" + p.name + "': the " + which + " take runs at " +
+                                 formats::format_number(rate) + " fps, the first take at " +
+                                 formats::format_number(first) + " fps; a report needs one rate");
+          }
+        }
+      }
+    }
     for (formats::CorpusPair& p : corpus->pairs) {
       out.frame_rate = p.neutral.sequence.frame_rate;
       out.pairs.push_back({p.name, p.expression, std::move(p.neutral.sequence.frames),

@@ -52,66 +52,79 @@ json binomial_json(const BinomialTest& t) {
           {"p_one_sided", t.p_greater}, {"p_less", t.p_less}, {"p_two_sided", t.p_two_sided}};
 }
 
+json mode_summary_json(const expression::ModeSummary& s) {
+  return {{"mode", std::string(expression::transform_mode_name(s.mode))},
+          {"w1_ratio", number(s.w1_ratio)},
+          {"in_range", number(s.in_range)},
+          {"in_range_neutral", number(s.in_range_neutral)},
+          {"energy_error", number(s.energy_error)},
+          {"energy_error_neutral", number(s.energy_error_neutral)},
+          {"mouth_r", number(s.mouth_r)},
+          {"lip_corner_r", number(s.lip_corner_r)}};
+}
+
+json fold_json(const expression::FoldResult& fold) {
+  json fj = {{"held_out", fold.held_out},
+             {"mode", std::string(expression::transform_mode_name(fold.mode))},
+             {"components", fold.components},
+             {"w1_ratio", number(fold.w1_ratio)},
+             {"in_range", number(fold.in_range)},
+             {"in_range_neutral", number(fold.in_range_neutral)},
+             {"energy_error", number(fold.energy_error)},
+             {"energy_error_neutral", number(fold.energy_error_neutral)},
+             {"mouth_r", number(fold.mouth_r)},
+             {"lip_corner_r", number(fold.lip_corner_r)},
+             {"flipped_components", fold.flipped_components},
+             {"flipped_by_construction", fold.flipped_by_construction}};
+  for (const expression::ComponentMetrics& c : fold.per_component) {
+    fj["per_component"].push_back({{"in_range", number(c.in_range)},
+                                   {"in_range_neutral", number(c.in_range_neutral)},
+                                   {"w1", number(c.w1)},
+                                   {"w1_neutral", number(c.w1_neutral)}});
+  }
+  return fj;
+}
+
+json evaluation_json(const expression::Evaluation& e) {
+  json j;
+  j["expression"] = e.expression;
+  for (const expression::ModeSummary& s : e.summary) j["summary"].push_back(mode_summary_json(s));
+  for (const expression::FoldResult& f : e.folds) j["folds"].push_back(fold_json(f));
+  return j;
+}
+
 json expression_report_json(const ExpressionReport& r) {
   json j;
   j["expression"] = r.expression;
   j["pairs"] = r.pairs;
   j["features"] = r.features;
   for (const ModeReport& m : r.modes) {
-    const expression::ModeSummary& s = m.summary;
-    j["summary"].push_back({
-        {"mode", std::string(expression::transform_mode_name(m.mode))},
-        {"w1_ratio", number(s.w1_ratio)},
-        {"in_range", number(s.in_range)},
-        {"in_range_neutral", number(s.in_range_neutral)},
-        {"energy_error", number(s.energy_error)},
-        {"energy_error_neutral", number(s.energy_error_neutral)},
-        {"mouth_r", number(s.mouth_r)},
-        {"lip_corner_r", number(s.lip_corner_r)},
-        {"vertex_rmse", number(m.vertex_rmse)},
-        {"vertex_rmse_neutral", number(m.vertex_rmse_neutral)},
-        {"closures", m.closures},
-        {"closures_kept", m.closures_kept},
-        {"closures_kept_share", m.closures > 0 ? number(static_cast<double>(m.closures_kept) / m.closures) : json()},
-        {"real_vs_transformed", choice_json(m.real_vs_transformed)},
-        {"forced_choice", choice_json(m.forced_choice)},
-        {"labelled_expressive", m.labelled_expressive},
-        {"labelled_expressive_share", static_cast<double>(m.labelled_expressive) / r.pairs},
-    });
+    json mj = mode_summary_json(m.summary);
+    mj["vertex_rmse"] = number(m.vertex_rmse);
+    mj["vertex_rmse_neutral"] = number(m.vertex_rmse_neutral);
+    mj["closures"] = m.closures;
+    mj["closures_kept"] = m.closures_kept;
+    mj["closures_kept_share"] =
+        m.closures > 0 ? number(static_cast<double>(m.closures_kept) / m.closures) : json();
+    mj["real_vs_transformed"] = choice_json(m.real_vs_transformed);
+    mj["forced_choice"] = choice_json(m.forced_choice);
+    mj["labelled_expressive"] = m.labelled_expressive;
+    mj["labelled_expressive_share"] = static_cast<double>(m.labelled_expressive) / r.pairs;
+    j["summary"].push_back(std::move(mj));
   }
   j["neutral_vs_expressive"] = choice_json(r.neutral_vs_expressive);
-  const size_t modes = r.modes.size();
+  // make_expression_report keeps one pair_metrics entry per fold, in leave_one_out's order
+  // (held-out pair by pair, modes within).
   for (size_t f = 0; f < r.evaluation.folds.size(); ++f) {
-    const expression::FoldResult& fold = r.evaluation.folds[f];
-    json fj = {{"held_out", fold.held_out},
-               {"mode", std::string(expression::transform_mode_name(fold.mode))},
-               {"components", fold.components},
-               {"w1_ratio", number(fold.w1_ratio)},
-               {"in_range", number(fold.in_range)},
-               {"in_range_neutral", number(fold.in_range_neutral)},
-               {"energy_error", number(fold.energy_error)},
-               {"energy_error_neutral", number(fold.energy_error_neutral)},
-               {"mouth_r", number(fold.mouth_r)},
-               {"lip_corner_r", number(fold.lip_corner_r)},
-               {"flipped_components", fold.flipped_components},
-               {"flipped_by_construction", fold.flipped_by_construction}};
-    // leave_one_out orders its folds held-out pair by pair, modes within: the same as ours.
-    if (modes > 0 && f < r.pair_metrics.size()) {
-      const PairModeMetrics& pm = r.pair_metrics[f];
-      fj["vertex_rmse"] = number(pm.vertex_rmse);
-      fj["vertex_rmse_neutral"] = number(pm.vertex_rmse_neutral);
-      fj["closures"] = pm.closures;
-      fj["closures_kept"] = pm.closures_kept;
-      fj["p_real_of_real"] = number(pm.p_real_of_real);
-      fj["p_real_of_transformed"] = number(pm.p_real_of_transformed);
-      fj["p_expressive_of_transformed"] = number(pm.p_expressive);
-    }
-    for (const expression::ComponentMetrics& c : fold.per_component) {
-      fj["per_component"].push_back({{"in_range", number(c.in_range)},
-                                     {"in_range_neutral", number(c.in_range_neutral)},
-                                     {"w1", number(c.w1)},
-                                     {"w1_neutral", number(c.w1_neutral)}});
-    }
+    json fj = fold_json(r.evaluation.folds[f]);
+    const PairModeMetrics& pm = r.pair_metrics[f];
+    fj["vertex_rmse"] = number(pm.vertex_rmse);
+    fj["vertex_rmse_neutral"] = number(pm.vertex_rmse_neutral);
+    fj["closures"] = pm.closures;
+    fj["closures_kept"] = pm.closures_kept;
+    fj["p_real_of_real"] = number(pm.p_real_of_real);
+    fj["p_real_of_transformed"] = number(pm.p_real_of_transformed);
+    fj["p_expressive_of_transformed"] = number(pm.p_expressive);
     j["folds"].push_back(std::move(fj));
   }
   const Figures& fig = r.figures;

@@ -53,4 +53,21 @@ grep -q "side.json: trials\[0\].real_side: expected \"left\" or \"right\", got \
 sed 's/"choice": "left"}/"choice": "left", "correct": false}/' "$work/answers-0.json" > "$work/contra.json"
 if "$exvis" abtest score "$work/contra.json" 2> "$work/err"; then echo "accepted a contradicting 'correct'" >&2; exit 1; fi
 grep -q "contra.json: trials\[0\].correct: says false but choice 'left' and real_side 'left' say otherwise" "$work/err"
+
+# A seed that is not a whole number in a string, a seeded trial without its pair index, and a
+# pair answered twice in one file are refused naming the file and the key or both trials.
+refuse() {  # refuse NAME SED-SCRIPT EXPECTED-MESSAGE
+  sed -E "$2" "$work/answers-0.json" > "$work/$1.json"
+  if "$exvis" abtest score "$work/$1.json" 2> "$work/err"; then
+    echo "accepted $1.json" >&2; exit 1
+  fi
+  grep -qF "$1.json: $3" "$work/err" || { cat "$work/err" >&2; exit 1; }
+}
+refuse seed_suffix 's/"viewer"/"seed": "7abc", "viewer"/' 'seed: expected a whole number, got "7abc"'
+refuse seed_negative 's/"viewer"/"seed": "-1", "viewer"/' 'seed: expected a whole number, got "-1"'
+refuse seed_number 's/"viewer"/"seed": 7, "viewer"/' 'seed: expected a string'
+refuse seed_no_pair 's/"viewer"/"seed": "7", "viewer"/' 'trials[0].pair: expected an integer'
+refuse twice_named 's/"name": "p3"/"name": "p0"/' "trials[0] and trials[3] both answer 'p0'"
+refuse twice_index 's/"name": "p([0-9])"/"pair": \1/g; s/"pair": 5/"pair": 2/' \
+  'trials[2] and trials[5] both answer pair 2'
 echo "abtest score: ok"

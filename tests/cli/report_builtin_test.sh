@@ -70,4 +70,34 @@ if "$exvis" report builtin:4 --figure-mode paper --mode level -o "$work/bad" 2> 
 fi
 grep -q "figure mode 'paper' is not among the evaluated modes" "$work/err"
 [[ ! -e $work/bad/report.json ]]
+
+# A manifest whose takes were not captured at one rate (timestamps at 30 and 25 fps) is refused
+# naming the manifest, the pair and both rates; 29.97 and 30 fps pass as one rate.
+mkdir "$work/rates"
+/usr/bin/python3 - "$work/rates" <<'PY'
+import math, sys
+d = sys.argv[1]
+header = ["frame", "timestamp"] + [f"{a}_{i}" for a in "XYZ" for i in range(68)]
+def take(name, fps, phase):
+    with open(f"{d}/{name}.csv", "w") as f:
+        f.write(", ".join(header) + "\n")
+        for t in range(40):
+            xs = [i + math.sin(0.3 * t + i + phase) for i in range(68)]
+            ys = [2 * i + math.cos(0.2 * t + i) for i in range(68)]
+            zs = [500 + math.sin(0.1 * t * i) for i in range(68)]
+            values = [str(t + 1), f"{t / fps:.3f}"] + [f"{v:.3f}" for v in xs + ys + zs]
+            f.write(", ".join(values) + "\n")
+lines = ["format: openface_csv", "pairs:"]
+for p in range(3):
+    take(f"n{p}", 30.0, p)
+    take(f"e{p}", 25.0 if p == 2 else 29.97, p + 0.5)
+    lines += [f"  - name: s{p}", "    expression: happy", f"    neutral: n{p}.csv",
+              f"    expressive: e{p}.csv"]
+open(f"{d}/corpus.yaml", "w").write("\n".join(lines) + "\n")
+PY
+if "$exvis" report "$work/rates/corpus.yaml" -o "$work/bad" 2> "$work/err"; then
+  echo "takes at 30 and 25 fps accepted" >&2; exit 1
+fi
+grep -q "corpus.yaml: pair 's2': the expressive take runs at 25 fps, the first take at 30 fps" \
+  "$work/err"
 echo "report on the built-in corpus: ok"
